@@ -1,8 +1,10 @@
 //! The deformable projectile coupled to particles: a grain striking an FE
 //! block against Hertz with the combined stiffness, action = reaction on
-//! the nodes at every step, thread-count independence and the energy books
-//! of a small bed struck by an FE sphere.
+//! the nodes at every step, thread-count independence, the energy books
+//! of a small bed struck by an FE sphere, and its checkpoint resumed bit
+//! for bit.
 
+use soilpen_core::checkpoint::CheckpointFile;
 use soilpen_core::scene::Scene;
 use soilpen_core::Simulation;
 use std::path::Path;
@@ -189,6 +191,48 @@ fn nodal_forces_balance_the_particles_every_step_and_books_close() {
     assert!(worst_e < 5e-3, "{worst_e}");
 }
 
+/// Every bit of the particles, the FE nodes and the books.
+fn bits(s: &Simulation) -> Vec<u64> {
+    let mut v: Vec<u64> = Vec::new();
+    for x in s
+        .positions()
+        .iter()
+        .chain(&s.velocities())
+        .chain(&s.angular_velocities())
+    {
+        v.extend(x.iter().map(|c| c.to_bits()));
+    }
+    for x in s
+        .projectile_nodes()
+        .unwrap()
+        .iter()
+        .chain(&s.projectile_node_velocities().unwrap())
+    {
+        v.extend(x.iter().map(|c| c.to_bits()));
+    }
+    v.extend(
+        s.projectile_plastic_strain()
+            .unwrap()
+            .iter()
+            .map(|e| e.to_bits()),
+    );
+    let e = s.energy();
+    v.extend(
+        [
+            e.balance,
+            e.friction,
+            e.damping,
+            e.rolling,
+            e.elastic,
+            e.internal,
+            e.hourglass,
+        ]
+        .map(f64::to_bits),
+    );
+    v.extend([s.step_count(), s.rebuild_count(), s.contact_count() as u64]);
+    v
+}
+
 #[test]
 fn one_and_two_threads_give_the_same_bits() {
     let (mut a, mut b) = (struck_cluster(1), struck_cluster(2));
@@ -196,37 +240,51 @@ fn one_and_two_threads_give_the_same_bits() {
     a.step(steps).unwrap();
     b.step(steps).unwrap();
     assert!(a.contact_count() > 0);
-    let bits = |s: &Simulation| {
-        let mut v: Vec<u64> = Vec::new();
-        for x in s
-            .positions()
-            .iter()
-            .chain(&s.velocities())
-            .chain(&s.angular_velocities())
-        {
-            v.extend(x.iter().map(|c| c.to_bits()));
-        }
-        for x in s
-            .projectile_nodes()
-            .unwrap()
-            .iter()
-            .chain(&s.projectile_node_velocities().unwrap())
-        {
-            v.extend(x.iter().map(|c| c.to_bits()));
-        }
-        let e = s.energy();
-        v.extend([e.balance, e.friction, e.damping, e.internal].map(f64::to_bits));
-        v
-    };
     assert_eq!(bits(&a), bits(&b));
 }
 
 #[test]
-fn checkpointing_a_coupled_scene_is_refused_clearly() {
-    let sim = struck_cluster(1);
-    let Err(e) = sim.checkpoint() else {
-        panic!("a checkpoint of a coupled scene should be refused")
-    };
-    let e = e.to_string();
-    assert!(e.contains("coupled to particles"), "{e}");
+fn a_checkpoint_of_a_coupled_scene_resumes_bit_for_bit() {
+    // The reference is the uninterrupted run: a candidate, a tangential
+    // spring, a node's contact force or the build reference missing from
+    // the checkpoint changes some later bit.
+    let mut whole = struck_cluster(1);
+    let steps = (1.0e-3 / whole.dt()) as u64;
+    whole.step(steps).unwrap();
+    // Mid-impact (the sphere touches the grains from ~0.1 ms on).
+    let k = (3.0e-4 / whole.dt()) as u64;
+    let mut first = struck_cluster(1);
+    first.step(k).unwrap();
+    let at_k = first.deformable().unwrap().coupling().unwrap().candidates();
+    assert!(
+        at_k.iter().any(|c| c.hist_t.norm() > 0.0),
+        "sliding contacts with the surface at the checkpoint"
+    );
+    let (at_k, rebuilds) = (at_k.to_vec(), first.rebuild_count());
+    let bytes = first.checkpoint().unwrap().to_bytes();
+    let back = CheckpointFile::from_bytes(&bytes, Path::new("mem")).unwrap();
+    // Restored into a fresh simulation on two threads.
+    let mut second = struck_cluster(2);
+    second.restore(&back, Path::new("mem")).unwrap();
+    assert!(
+        second.checkpoint().unwrap().to_bytes() == bytes,
+        "the restored state checkpoints to the same bytes"
+    );
+    second.step(steps - k).unwrap();
+    assert!(
+        second.rebuild_count() > rebuilds,
+        "a rebuild after the restore"
+    );
+    let at_end = second
+        .deformable()
+        .unwrap()
+        .coupling()
+        .unwrap()
+        .candidates();
+    assert!(
+        at_end != &at_k[..],
+        "the candidates were rebuilt after the restore"
+    );
+    assert!(bits(&whole) == bits(&second), "state differs");
+    assert_eq!(whole.warnings(), second.warnings());
 }

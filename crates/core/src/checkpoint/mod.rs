@@ -12,7 +12,9 @@
 //!   time, dt, the energy books, the last step's contact sums, the guards'
 //!   warnings and counters; the projectile (rigid: body, last force and
 //!   torque, candidates with their histories, candidate-build reference,
-//!   trajectory samples and sampling clock); and the run driver's records
+//!   trajectory samples and sampling clock; deformable: the FE state, wall
+//!   forces and, coupled to particles, the surface candidates with their
+//!   histories and the nodes' contact forces); and the run driver's records
 //!   (history rows, snapshot series, next due times). The engine uses no
 //!   random numbers in the time loop (bed generation happens before it).
 //! - **What is rebuilt**: the Verlet lists, from the saved rebuild positions

@@ -115,6 +115,11 @@ impl DeformableProjectile {
         self.coupling.as_ref()
     }
 
+    /// The coupling to the particles, mutable (checkpoint restore).
+    pub fn coupling_mut(&mut self) -> Option<&mut SurfaceCoupling> {
+        self.coupling.as_mut()
+    }
+
     /// Rebuilds the surface candidates if needed (see [`SurfaceCoupling::update_candidates`]).
     pub fn update_candidates(&mut self, p: &ParticleStore, particles_rebuilt: bool) {
         if let Some(c) = &mut self.coupling {

@@ -6,7 +6,9 @@
 //! [`history::SavedHistory`] per law class, in class order) and, with a
 //! rigid projectile, `projectile.rigid`; with a deformable one,
 //! `projectile.deformable` (its [`crate::projectile::fe::FeState`] arrays
-//! and the last wall forces). A new projectile kind adds its
+//! and the last wall forces) and, coupled to particles,
+//! `projectile.deformable.surface` (the coupling's candidates, histories
+//! and build reference, then the nodes' contact forces). A new projectile kind adds its
 //! own section and a line in [`Simulation::checkpoint_support`].
 
 use super::Simulation;
@@ -18,6 +20,7 @@ const ENGINE: &str = "engine";
 const HISTORY: &str = "contact_history";
 const RIGID: &str = "projectile.rigid";
 const DEFORMABLE: &str = "projectile.deformable";
+const SURFACE: &str = "projectile.deformable.surface";
 
 impl Simulation {
     /// The scene fingerprint a checkpoint of this simulation carries.
@@ -28,18 +31,8 @@ impl Simulation {
     /// Whether every component of this simulation can be checkpointed
     /// (each evolving component needs its own state capture).
     pub fn checkpoint_support(&self) -> Result<(), CheckpointError> {
-        // The rigid and the deformable projectile have their captures; the
-        // deformable one's coupling to particles (candidates, histories,
-        // the nodes' external forces) has none yet.
-        if self
-            .deformable
-            .as_ref()
-            .is_some_and(|d| d.coupling().is_some())
-        {
-            return Err(CheckpointError::Unsupported(
-                "a deformable projectile coupled to particles".into(),
-            ));
-        }
+        // Every component has its capture: the particles, the rigid
+        // projectile, the deformable one and its coupling to particles.
         Ok(())
     }
 
@@ -87,6 +80,12 @@ impl Simulation {
             e.f64s(&s.energy);
             e.v3s(d.wall_forces());
             f.add(DEFORMABLE, e);
+            if let Some(c) = d.coupling() {
+                let mut e = Encoder::new();
+                c.save_state(&mut e);
+                e.v3s(&d.body().external_force);
+                f.add(SURFACE, e);
+            }
         }
         Ok(f)
     }
@@ -192,6 +191,7 @@ impl Simulation {
                     .set_state(&s)
                     .map_err(|e| mismatch(e.to_string()))?;
                 p.set_wall_forces(&wall_force);
+                self.restore_surface(f)?;
             }
             (None, false) => {}
             (Some(_), false) => return Err(mismatch("it holds no deformable projectile".into())),
@@ -201,6 +201,43 @@ impl Simulation {
                 ))
             }
         }
+        Ok(())
+    }
+
+    /// The deformable projectile's coupling to the particles
+    /// (`projectile.deformable.surface`) and the nodes' contact forces.
+    fn restore_surface(&mut self, f: &CheckpointFile) -> Result<(), CheckpointError> {
+        let mismatch = |m: &str| CheckpointError::Mismatch(m.into());
+        let Some(p) = &mut self.deformable else {
+            return Ok(());
+        };
+        match (p.coupling().is_some(), f.has(SURFACE)) {
+            (true, true) => {}
+            (false, false) => return Ok(()),
+            (true, false) => return Err(mismatch("it holds no particle–surface coupling")),
+            (false, true) => {
+                return Err(mismatch(
+                    "it holds a particle–surface coupling, the scene none",
+                ))
+            }
+        }
+        let mut d = f.section(SURFACE)?;
+        if let Some(c) = p.coupling_mut() {
+            c.restore_state(&mut d)?;
+        }
+        let ext = d.v3s()?;
+        d.finish()?;
+        let b = p.body();
+        let (nodes, triangles) = (b.positions().len(), b.surface().triangles.len());
+        let fits = ext.len() == nodes
+            && p.coupling()
+                .is_some_and(|c| c.state_fits(nodes, triangles, &self.particles.id));
+        if !fits {
+            return Err(mismatch(
+                "the FE surface's candidates do not match the particles or the mesh",
+            ));
+        }
+        p.body_mut().external_force = ext;
         Ok(())
     }
 

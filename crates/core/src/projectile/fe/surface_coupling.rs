@@ -54,6 +54,8 @@ use rayon::prelude::*;
 use std::marker::PhantomData;
 use std::sync::Arc;
 
+mod checkpoint;
+
 /// Candidates per parallel task.
 const MIN_PER_TASK: usize = 64;
 
