@@ -1,8 +1,8 @@
 //! The deformable projectile coupled to particles: a grain striking an FE
 //! block against Hertz with the combined stiffness, action = reaction on
 //! the nodes at every step, thread-count independence, the energy books
-//! of a small bed struck by an FE sphere, and its checkpoint resumed bit
-//! for bit.
+//! of a small bed struck by an FE sphere, its checkpoint resumed bit for
+//! bit, and the tunnelling warning on both sides of its threshold.
 
 use soilpen_core::checkpoint::CheckpointFile;
 use soilpen_core::scene::Scene;
@@ -287,4 +287,117 @@ fn a_checkpoint_of_a_coupled_scene_resumes_bit_for_bit() {
     );
     assert!(bits(&whole) == bits(&second), "state differs");
     assert_eq!(whole.warnings(), second.warnings());
+}
+
+/// A grain (r = 1 mm) at rest beside the path of a soft FE cylinder (30 mm
+/// across, 15 mm long) flying past it along −z at 250 m/s, 1.75 mm from its
+/// side (no contact: the gap exceeds r), with the fixed step `dt`. The
+/// skin is r, so the grain is a surface candidate within `r + 1.5 r` of the
+/// surface. The cylinder's bottom edge starts 10.535 mm above the grain.
+fn flyby(dt: f64) -> Simulation {
+    let (r, v) = (1.0e-3, 250.0);
+    let x = 0.015 + 1.75e-3;
+    let z_com = 10.535e-3 + 0.0075;
+    let text = format!(
+        r#"[simulation]
+duration = 1.0
+dt = {dt:e}
+skin = 1.0
+gravity = [0.0, 0.0, 0.0]
+
+[[materials]]
+name = "grain"
+youngs_modulus = 1.0e8
+poisson_ratio = 0.3
+density = 2500.0
+
+[[materials]]
+name = "body"
+youngs_modulus = 2.0e6
+poisson_ratio = 0.3
+density = 1000.0
+
+[[interactions]]
+materials = ["grain", "grain"]
+model = "linear"
+restitution = 1.0
+normal_stiffness = 1.0e3
+tangential_stiffness = 0.0
+
+[[interactions]]
+materials = ["grain", "body"]
+model = "linear"
+restitution = 1.0
+normal_stiffness = 1.0e3
+tangential_stiffness = 0.0
+
+{}
+[projectile]
+kind = "deformable"
+material = "body"
+shape = "cylinder"
+diameter = 0.03
+length = 0.015
+nose = "flat"
+element_size = 0.005
+position = [0.0, 0.0, {z_com:e}]
+velocity = [0.0, 0.0, {:e}]
+axis = [0.0, 0.0, -1.0]
+"#,
+        particle([x, 0.0, 0.0], [0.0; 3], r),
+        -v
+    );
+    let s = Scene::from_toml_str(&text, None).unwrap();
+    Simulation::new(&s, Path::new(".")).unwrap()
+}
+
+fn tunnelling_warnings(sim: &Simulation) -> Vec<String> {
+    let w = sim.warnings().iter();
+    w.filter(|w| w.contains("FE projectile surface"))
+        .cloned()
+        .collect()
+}
+
+#[test]
+fn a_surface_moving_more_than_a_radius_per_step_is_reported() {
+    // 250 m/s × 1e-5 s = 2.5 mm per step relative to the resting grain,
+    // more than its radius. The grain becomes a candidate when its centre
+    // is within r + 1.5 s = 2.5 mm of the surface: the bottom edge is at
+    // z_b = 10.535 − 2.5 n mm, so at step 4 (z_b = 0.535 mm, distance
+    // √(1.75² + 0.535²) = 1.83 mm; the side's facets are within 0.2 mm of
+    // the circle) and not at step 3 (3.035 mm: distance 3.5 mm).
+    let mut sim = flyby(1.0e-5);
+    sim.step(3).unwrap();
+    assert!(tunnelling_warnings(&sim).is_empty(), "{:?}", sim.warnings());
+    sim.step(1).unwrap();
+    let w = tunnelling_warnings(&sim);
+    assert_eq!(w.len(), 1, "{:?}", sim.warnings());
+    // The relative displacement is the rigid translation v dt exactly
+    // (grain at rest, no contact: it never touches, the gap exceeds r).
+    for part in [
+        "particle 0 moved 2.5000e-3 m",
+        "at step 4 (t = 4.000000e-5 s)",
+        "radius 1.0000e-3 m",
+        "reduce dt",
+    ] {
+        assert!(w[0].contains(part), "{part:?} not in {:?}", w[0]);
+    }
+    sim.step(20).unwrap();
+    assert_eq!(sim.contact_count(), 0, "the grain is never touched");
+    assert_eq!(sim.velocities()[0], [0.0; 3]);
+}
+
+#[test]
+fn a_surface_moving_less_than_a_radius_per_step_is_not_reported() {
+    // The same flight at 3e-6 s: 0.75 mm per step, less than r. The body
+    // passes the grain entirely (25.5 mm of travel in 40 steps × 0.75 mm).
+    let mut sim = flyby(3.0e-6);
+    let mut candidate_steps = 0;
+    for _ in 0..40 {
+        sim.step(1).unwrap();
+        let c = sim.deformable().unwrap().coupling().unwrap();
+        candidate_steps += usize::from(!c.candidates().is_empty());
+    }
+    assert!(candidate_steps > 10, "the grain was near the surface");
+    assert!(tunnelling_warnings(&sim).is_empty(), "{:?}", sim.warnings());
 }
