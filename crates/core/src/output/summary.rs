@@ -16,8 +16,13 @@
 //! table as given) and `error`: per measured distance the signed relative
 //! error `(simulated − measured) / measured` (`null` where the measured
 //! value is 0 or nothing was simulated), and `skidding_agrees`.
+//! With a deformable projectile, `projectile.fe` ([`fe_summary`]): the
+//! largest effective plastic strain and its element, the largest von Mises
+//! stress at the end and the peak over the run with their elements, the
+//! body's energy books and the hourglass share of the internal energy.
 //! More keys are added freely (`run.completed`, `run.aborted`, `bed`, ...).
 
+use crate::projectile::fe::FeBody;
 use crate::projectile::{ImpactOutcome, PenetrationMeasures};
 use crate::scene::ReferenceSpec;
 use crate::{EnergyReport, Simulation};
@@ -86,6 +91,33 @@ pub fn balance_error(e: &EnergyReport, initial: f64) -> f64 {
     } else {
         0.0
     }
+}
+
+/// `projectile.fe` of a deformable projectile. Elements are named by their
+/// 0-based index in the mesh's element order (a Gmsh mesh: the order of its
+/// `$Elements` lines); of equal values, the first. `hourglass_to_internal`
+/// is `null` while no stress work has been done.
+pub fn fe_summary(b: &FeBody) -> Value {
+    let e = b.energy();
+    let (eps, eps_at) = b.max_plastic_strain_at();
+    let vm = b.von_mises();
+    let (vm_end, vm_end_at) = crate::projectile::fe::body::largest(&vm);
+    let (peak, peak_at) = b.peak_von_mises();
+    json!({
+        "elements": b.mesh().elements.len(),
+        "nodes": b.positions().len(),
+        "min_scaled_jacobian": b.quality().min_scaled_jacobian,
+        "max_plastic_strain": eps,
+        "max_plastic_strain_element": eps_at,
+        "von_mises_max_pa": vm_end,
+        "von_mises_max_element": vm_end_at,
+        "peak_von_mises_pa": peak,
+        "peak_von_mises_element": peak_at,
+        "internal_j": e.internal,
+        "plastic_j": e.plastic,
+        "hourglass_j": e.hourglass,
+        "hourglass_to_internal": (e.internal > 0.0).then(|| e.hourglass / e.internal),
+    })
 }
 
 fn outcome_name(o: ImpactOutcome) -> &'static str {
@@ -174,6 +206,9 @@ pub fn summary_json(sim: &Simulation, input: &SummaryInput) -> Value {
         "contacts": sim.contact_count(),
         "warnings": warnings,
     });
+    if let Some(d) = sim.deformable() {
+        s["projectile"]["fe"] = fe_summary(d.body());
+    }
     if let Some(b) = sim.bed_report() {
         s["bed"] = json!({
             "particles": b.particles,

@@ -5,8 +5,8 @@
 //! guards, particle store, rebuild positions), `contact_history` (one
 //! [`history::SavedHistory`] per law class, in class order) and, with a
 //! rigid projectile, `projectile.rigid`; with a deformable one,
-//! `projectile.deformable` (its [`crate::projectile::fe::FeState`] arrays
-//! and the last wall forces) and, coupled to particles,
+//! `projectile.deformable` (its [`crate::projectile::fe::FeState`] arrays,
+//! the last wall forces, the peak von Mises stress and its element) and, coupled to particles,
 //! `projectile.deformable.surface` (the coupling's candidates, histories
 //! and build reference, then the nodes' contact forces). A new projectile kind adds its
 //! own section and a line in [`Simulation::checkpoint_support`].
@@ -79,6 +79,8 @@ impl Simulation {
             }
             e.f64s(&s.energy);
             e.v3s(d.wall_forces());
+            e.f64(s.peak_von_mises.0);
+            e.len(s.peak_von_mises.1);
             f.add(DEFORMABLE, e);
             if let Some(c) = d.coupling() {
                 let mut e = Encoder::new();
@@ -177,11 +179,17 @@ impl Simulation {
                     hourglass: d.f64s()?,
                     volume: d.f64s()?,
                     energy: [0.0; 5],
+                    peak_von_mises: (0.0, 0),
                 };
                 let energy = d.f64s()?;
                 let wall_force = d.v3s()?;
+                s.peak_von_mises = (d.f64()?, d.u64()? as usize);
                 d.finish()?;
-                if energy.len() != 5 || wall_force.len() != p.wall_forces().len() {
+                let elements = p.body().mesh().elements.len();
+                if energy.len() != 5
+                    || wall_force.len() != p.wall_forces().len()
+                    || s.peak_von_mises.1 >= elements.max(1)
+                {
                     return Err(mismatch(
                         "the deformable projectile's books or walls do not match".into(),
                     ));

@@ -74,6 +74,9 @@ pub struct FeState {
     pub volume: Vec<f64>,
     /// Energy books: internal, plastic, hourglass, contact, external.
     pub energy: [f64; 5],
+    /// Largest von Mises stress of any element at any force update so far
+    /// \[Pa\], and that element.
+    pub peak_von_mises: (f64, usize),
 }
 
 /// A state whose array lengths do not match the mesh.
@@ -96,6 +99,7 @@ struct ElementWork {
     plastic: f64,
     hourglass: f64,
     length: f64,
+    von_mises: f64,
     inverted: bool,
 }
 
@@ -124,6 +128,15 @@ pub struct FeBody {
     energy: FeEnergy,
     /// Stable step of the configuration of the last force update \[s\].
     stable_dt: (f64, usize),
+    /// Peak von Mises stress over the run \[Pa\] and its element.
+    peak_von_mises: (f64, usize),
+}
+
+/// The largest value of `v` (at least 0) and its first index.
+pub(crate) fn largest(v: &[f64]) -> (f64, usize) {
+    v.iter()
+        .enumerate()
+        .fold((0.0, 0), |a, (e, &x)| if x > a.0 { (x, e) } else { a })
 }
 
 fn to_matrix(s: &[f64; 6]) -> Matrix3<f64> {
@@ -198,6 +211,7 @@ impl FeBody {
             incidence,
             energy: FeEnergy::default(),
             stable_dt: (f64::INFINITY, 0),
+            peak_von_mises: (0.0, 0),
         })
         .map(|mut b: Self| {
             b.stable_dt = b.stable_time_step();
@@ -278,6 +292,18 @@ impl FeBody {
             .iter()
             .map(|s| von_mises(&to_matrix(s)))
             .collect()
+    }
+
+    /// The largest von Mises stress of any element at any force update so
+    /// far \[Pa\], and the first element (ascending index) that reached it.
+    pub fn peak_von_mises(&self) -> (f64, usize) {
+        self.peak_von_mises
+    }
+
+    /// The largest effective plastic strain and the first element
+    /// (ascending index) that holds it; `(0, 0)` for a body that never yielded.
+    pub fn max_plastic_strain_at(&self) -> (f64, usize) {
+        largest(&self.plastic_strain)
     }
 
     /// Effective plastic strain per element.
@@ -480,6 +506,7 @@ impl FeBody {
                     plastic,
                     hourglass: hg_work,
                     length: characteristic_length(&xe, g.volume),
+                    von_mises: von_mises(&up.stress),
                     inverted: false,
                 };
             });
@@ -498,6 +525,9 @@ impl FeBody {
             self.energy.internal += w.internal;
             self.energy.plastic += w.plastic;
             self.energy.hourglass += w.hourglass;
+            if w.von_mises > self.peak_von_mises.0 {
+                self.peak_von_mises = (w.von_mises, e);
+            }
         }
         let (start, inc, work) = (&self.incidence_start, &self.incidence, &self.work);
         self.force
@@ -546,6 +576,7 @@ impl FeBody {
                 .collect(),
             volume: self.volume.clone(),
             energy: [e.internal, e.plastic, e.hourglass, e.contact, e.external],
+            peak_von_mises: self.peak_von_mises,
         }
     }
 
@@ -590,6 +621,7 @@ impl FeBody {
             .map(|c| std::array::from_fn(|a| V3::new(c[3 * a], c[3 * a + 1], c[3 * a + 2])))
             .collect();
         self.volume = s.volume.clone();
+        self.peak_von_mises = s.peak_von_mises;
         let [internal, plastic, hourglass, contact, external] = s.energy;
         self.energy = FeEnergy {
             internal,
