@@ -66,7 +66,8 @@ pub fn kick(s: &mut ParticleStore, g: V3, h: f64, rotation: bool) -> Option<usiz
 }
 
 /// The closing kick of a step for one block, after its forces are complete:
-/// [`kick`] restricted to particles `c·BLOCK ..` (the slices are that block's).
+/// [`kick`] restricted to particles `c·BLOCK ..` (the slices are that block's),
+/// in one pass over the block (bit-identical to [`kick_v`] then [`kick_w`]).
 #[allow(clippy::too_many_arguments)]
 #[inline]
 pub fn kick_block(
@@ -81,17 +82,50 @@ pub fn kick_block(
     h: f64,
     rotation: bool,
 ) -> Option<usize> {
-    let bad = kick_v(v, f, im, a, g, h);
-    if rotation {
-        kick_w(w, t, ii, a, h);
+    if !rotation {
+        return kick_v(v, f, im, a, g, h);
+    }
+    let n = v.len();
+    let (w, f, t, im, ii, a) = (&mut w[..n], &f[..n], &t[..n], &im[..n], &ii[..n], &a[..n]);
+    let mut bad = None;
+    for l in 0..n {
+        if a[l] {
+            v[l] += (f[l] * im[l] + g) * h;
+            w[l] += t[l] * (ii[l] * h);
+            if bad.is_none() && !finite(&v[l]) {
+                bad = Some(l);
+            }
+        }
     }
     bad
 }
 
+/// Whether all three components are finite.
+#[inline(always)]
+fn finite(x: &V3) -> bool {
+    x.x.is_finite() && x.y.is_finite() && x.z.is_finite()
+}
+
+/// One block's arrays for the opening pass ([`kick_drift`]).
+struct OpenBlock<'a> {
+    v: &'a mut [V3],
+    w: &'a mut [V3],
+    vp: &'a mut [V3],
+    wp: &'a mut [V3],
+    x: &'a mut [V3],
+    f: &'a [V3],
+    t: &'a [V3],
+    im: &'a [f64],
+    ii: &'a [f64],
+    a: &'a [bool],
+    x0: &'a [V3],
+}
+
 /// The opening of a step, one pass per block: [`kick`] by `dt/2`, then
 /// [`drift`], then (if `rotation`) [`predict_rotation`]. Bit-identical to
-/// calling the three in turn (every operation is per particle); one pass
-/// reads each array once instead of three or four times.
+/// calling the three in turn (every operation is per particle, and the
+/// increment `(F/m + g) dt/2` of the kick is the one the prediction adds);
+/// one loop per block reads and writes each array once.
 pub fn kick_drift(
     s: &mut ParticleStore,
     at_rebuild: &[V3],
@@ -99,7 +133,6 @@ pub fn kick_drift(
     dt: f64,
     rotation: bool,
 ) -> (Option<usize>, DriftReport) {
-    let h = 0.5 * dt;
     let (bad, r) = (
         s.velocity.par_chunks_mut(BLOCK),
         s.angular_velocity.par_chunks_mut(BLOCK),
@@ -116,22 +149,88 @@ pub fn kick_drift(
         .into_par_iter()
         .enumerate()
         .map(|(c, (v, w, vp, wp, x, f, t, im, ii, a, x0))| {
-            let bad = kick_v(v, f, im, a, g, h).map(|l| c * BLOCK + l);
-            if rotation {
-                kick_w(w, t, ii, a, h);
-            }
-            predict_v(vp, v, f, im, a, g, h);
-            let r = drift_x(x, v, x0, a, dt, c);
-            if rotation {
-                predict_w(wp, w, t, ii, h);
-            }
-            (bad, r)
+            let blk = OpenBlock {
+                v,
+                w,
+                vp,
+                wp,
+                x,
+                f,
+                t,
+                im,
+                ii,
+                a,
+                x0,
+            };
+            let (bad, r) = if rotation {
+                open_block::<true>(blk, g, dt, c)
+            } else {
+                open_block::<false>(blk, g, dt, c)
+            };
+            (bad.map(|l| c * BLOCK + l), r)
         })
         .reduce(
             || (None, DriftReport::default()),
             |a, b| (min_index(a.0, b.0), merge_drift(a.1, b.1)),
         );
     (bad, r.sqrt_distances())
+}
+
+/// [`kick_drift`] for block `c`: the first local index whose velocity is
+/// not finite, and the block's drift report (squared distances).
+#[inline(always)]
+fn open_block<const ROT: bool>(
+    b: OpenBlock,
+    g: V3,
+    dt: f64,
+    c: usize,
+) -> (Option<usize>, DriftReport) {
+    let h = 0.5 * dt;
+    let n = b.v.len();
+    let (w, vp, wp, x) = (&mut b.w[..n], &mut b.vp[..n], &mut b.wp[..n], &mut b.x[..n]);
+    let (f, t, im, ii, a, x0) = (
+        &b.f[..n],
+        &b.t[..n],
+        &b.im[..n],
+        &b.ii[..n],
+        &b.a[..n],
+        &b.x0[..n],
+    );
+    let v = b.v;
+    let mut bad = None;
+    let mut r = DriftReport::default();
+    for l in 0..n {
+        let active = a[l];
+        let gl = if active { g } else { V3::zeros() };
+        let dv = (f[l] * im[l] + gl) * h;
+        if ROT {
+            let dw = t[l] * (ii[l] * h);
+            if active {
+                w[l] += dw;
+            }
+            wp[l] = w[l] + dw;
+        }
+        if !active {
+            vp[l] = v[l] + dv;
+            continue;
+        }
+        v[l] += dv;
+        if bad.is_none() && !finite(&v[l]) {
+            bad = Some(l);
+        }
+        vp[l] = v[l] + dv;
+        let dx = v[l] * dt;
+        x[l] += dx;
+        let d2 = dx.norm_squared();
+        if d2 > r.max_step.0 {
+            r.max_step = (d2, c * BLOCK + l);
+        }
+        r.max_since_rebuild = r.max_since_rebuild.max((x[l] - x0[l]).norm_squared());
+        if r.non_finite.is_none() && !finite(&x[l]) {
+            r.non_finite = Some(c * BLOCK + l);
+        }
+    }
+    (bad, r)
 }
 
 fn min_index(a: Option<usize>, b: Option<usize>) -> Option<usize> {
