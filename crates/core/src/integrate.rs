@@ -162,11 +162,7 @@ pub fn kick_drift(
                 a,
                 x0,
             };
-            let (bad, r) = if rotation {
-                open_block::<true>(blk, g, dt, c)
-            } else {
-                open_block::<false>(blk, g, dt, c)
-            };
+            let (bad, r) = open_block(blk, g, dt, c, rotation);
             (bad.map(|l| c * BLOCK + l), r)
         })
         .reduce(
@@ -176,10 +172,48 @@ pub fn kick_drift(
     (bad, r.sqrt_distances())
 }
 
+/// [`kick_drift`] for block `c` ([`open_body`]), in the AVX2 build where
+/// the CPU has it ([`crate::cpu`]: the same bits either way).
+fn open_block(
+    b: OpenBlock,
+    g: V3,
+    dt: f64,
+    c: usize,
+    rotation: bool,
+) -> (Option<usize>, DriftReport) {
+    #[cfg(target_arch = "x86_64")]
+    if crate::cpu::wide() {
+        // SAFETY: `wide()` has checked that this CPU has AVX2.
+        return unsafe { open_block_avx2(b, g, dt, c, rotation) };
+    }
+    if rotation {
+        open_body::<true>(b, g, dt, c)
+    } else {
+        open_body::<false>(b, g, dt, c)
+    }
+}
+
+/// [`open_block`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn open_block_avx2(
+    b: OpenBlock,
+    g: V3,
+    dt: f64,
+    c: usize,
+    rotation: bool,
+) -> (Option<usize>, DriftReport) {
+    if rotation {
+        open_body::<true>(b, g, dt, c)
+    } else {
+        open_body::<false>(b, g, dt, c)
+    }
+}
+
 /// [`kick_drift`] for block `c`: the first local index whose velocity is
 /// not finite, and the block's drift report (squared distances).
 #[inline(always)]
-fn open_block<const ROT: bool>(
+fn open_body<const ROT: bool>(
     b: OpenBlock,
     g: V3,
     dt: f64,

@@ -423,15 +423,24 @@ fn gather_into<T: TangentialMode, R: RollingMode>(
     torque: &mut [V3],
 ) {
     let with_torque = makes_torque::<T, R>();
+    let stride = if with_torque { 2 } else { 1 };
     for (l, fj) in force.iter_mut().enumerate() {
         let j = b * BLOCK + l;
         let (s, e) = (rev_offsets[j] as usize, rev_offsets[j + 1] as usize);
+        // Summed in registers, in the same order as into the arrays.
+        let mut f = *fj;
+        let mut t = if with_torque { torque[l] } else { V3::zeros() };
         for &g in &rev[s..e] {
             let g = g as usize - base;
-            *fj -= out[g];
+            let rec = &out[g..g + stride];
+            f -= rec[0];
             if with_torque {
-                torque[l] += out[g + 1];
+                t += rec[stride - 1];
             }
+        }
+        *fj = f;
+        if with_torque {
+            torque[l] = t;
         }
     }
 }
@@ -452,7 +461,46 @@ type BlockArgs<'a, 'b> = (
     (bool, bool),
 );
 
+/// One block's own contacts ([`block_body`]), in the AVX2 build where the
+/// CPU has it ([`crate::cpu`]: the same bits either way).
 fn compute_block<L: NormalLaw, T: TangentialMode, R: RollingMode, const ENERGY: bool>(
+    blk: &mut ContactBlock,
+    out: &mut [V3],
+    args: BlockArgs,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if crate::cpu::wide() {
+        // SAFETY: `wide()` has checked that this CPU has AVX2.
+        return unsafe { compute_block_avx2::<L, T, R, ENERGY>(blk, out, args) };
+    }
+    compute_block_baseline::<L, T, R, ENERGY>(blk, out, args)
+}
+
+/// [`block_body`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn compute_block_avx2<L: NormalLaw, T: TangentialMode, R: RollingMode, const ENERGY: bool>(
+    blk: &mut ContactBlock,
+    out: &mut [V3],
+    args: BlockArgs,
+) {
+    block_body::<L, T, R, ENERGY>(blk, out, args)
+}
+
+/// [`block_body`] for the baseline target.
+#[inline(never)]
+fn compute_block_baseline<L: NormalLaw, T: TangentialMode, R: RollingMode, const ENERGY: bool>(
+    blk: &mut ContactBlock,
+    out: &mut [V3],
+    args: BlockArgs,
+) {
+    block_body::<L, T, R, ENERGY>(blk, out, args)
+}
+
+/// The forces of block `blk`'s own contacts: sums into `force`/`torque`,
+/// partner shares into `out`, histories and stats in the block.
+#[inline(always)]
+fn block_body<L: NormalLaw, T: TangentialMode, R: RollingMode, const ENERGY: bool>(
     blk: &mut ContactBlock,
     out: &mut [V3],
     (st, params, param_of, force, torque, (write_force, write_torque)): BlockArgs,
