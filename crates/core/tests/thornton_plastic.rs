@@ -218,8 +218,10 @@ fn energy_books_close_with_crushing_grains() {
     // Measured worst relative balance 2.2e-6 (dt_safety 0.05) and 4.2e-7
     // (0.025): second order; 1e-3 is a loose ceiling.
     // With dashpots, friction and gravity: the books of hertz-mindlin plus
-    // the plastic work. Measured 3.2e-3 at dt_safety 0.05 (the elastic law's
-    // level there is 1.4e-3, projectile_conservation.rs); 5e-3 as there.
+    // the plastic work. Measured 1.0e-3 at dt_safety 0.05, under the elastic
+    // law's level there (1.4e-3, projectile_conservation.rs). 2e-3 is the
+    // ceiling: the tangential books with the stiffness rate of the wrong
+    // curve while loading plastically (before session 3) gave 3.2e-3.
     let (sim, worst) = run_books(0.5, 0.5, -9.81, 0.05);
     let e = sim.energy();
     println!(
@@ -228,7 +230,7 @@ fn energy_books_close_with_crushing_grains() {
         e.damping,
         e.friction
     );
-    assert!(e.friction > 0.0 && worst < 5e-3, "{worst}");
+    assert!(e.friction > 0.0 && worst < 2e-3, "{worst}");
 }
 
 fn refused(text: &str) -> SceneError {

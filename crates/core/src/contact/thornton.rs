@@ -100,7 +100,8 @@ impl NormalLaw for ThorntonPlastic {
         if old == 0.0 && delta <= d_y {
             return super::hertz_mindlin::Hertz::normal(p, delta, r_star, m_star, delta_max);
         }
-        let (f, s_n, a, d_e, plastic) = if delta >= old {
+        let plastic_loading = delta >= old;
+        let (f, s_n, a, d_e, plastic) = if plastic_loading {
             // Plastic loading: δ_max follows δ, the books take the new plastic work.
             *delta_max = delta;
             let (f, d_e, _) = top(p_y, e, r_star, d_y, f_y, delta);
@@ -132,7 +133,9 @@ impl NormalLaw for ThorntonPlastic {
             s_n,
             energy: 0.4 * f * d_e,
             aux: a,
-            delta_e: d_e,
+            // The curve the contact is on: the loading curve (a = √(R* δ))
+            // while loading, the unloading curve (a ∝ √(δ − δ_p)) below δ_max.
+            delta_e: if plastic_loading { delta } else { d_e },
             plastic,
         }
     }
