@@ -9,7 +9,9 @@
 //!   `v^(−1/5)`, so fast impacts are limited by it rather than by Rayleigh.
 //! - Linear spring: `t_c = π √(m*/k_n)`.
 //!
-//! `dt = "auto"` takes `dt_safety ×` the smallest of these times.
+//! `dt = "auto"` takes `dt_safety ×` the smallest of these times, and, where
+//! a law damps more than restitution 0.5, the damped-stability factor of
+//! [`damping`] (0.58 at restitution 0.1; 1 at 0.5 and above).
 //!
 //! **The stable limit** is not one of these times themselves: explicit
 //! integration of a packed bed diverges well below them. Each time counts
@@ -44,6 +46,8 @@ use crate::particles::ParticleStore;
 use crate::scene::{ContactModelKind, TimeStepSpec};
 use crate::walls::Walls;
 use crate::EngineError;
+
+pub mod damping;
 
 /// Fraction of the Rayleigh time that is a stable step in a packed bed
 /// (see the module doc).
@@ -279,7 +283,12 @@ pub fn choose_with(
                     "dt = \"auto\" needs particles that can touch; give dt as a number".into(),
                 ));
             }
-            let dt = safety * base;
+            let present: Vec<bool> = count.iter().map(|&c| c > 0).collect();
+            let (factor, base_reason) = match damping::auto_step_factor(table, &present) {
+                Some((f, why)) => (f, format!("{base_reason} × {f:.3} for the {why}")),
+                None => (1.0, base_reason),
+            };
+            let dt = safety * base * factor;
             let warning = (dt > limit).then(|| {
                 format!(
                     "dt_safety = {safety} puts the auto step {dt:.4e} s at {:.2} × the stable limit {limit:.4e} s ({limit_reason}); expect energy errors, or lower dt_safety",

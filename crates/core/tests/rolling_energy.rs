@@ -50,6 +50,15 @@ material = "steel"
         radius: r,
         material: "steel".into(),
     });
+    // The step this test was built on, 0.2 × the Rayleigh time, fixed: the
+    // auto step now carries restitution 0.3's damping factor (0.79,
+    // `timestep/damping.rs`), and at that step the cap flips the spin's
+    // sign at round-off level (2.7e-20 → −2.7e-20 rad/s at step 56: an open
+    // finding for the rolling law, docs/studies.md "Stability").
+    let g = 2.0e9 / (2.0 * 1.3);
+    s.simulation.dt = soilpen_core::scene::TimeStepSpec::Fixed(
+        0.2 * soilpen_core::timestep::dt_rayleigh(r, 7800.0, g, 0.3),
+    );
     sim(&s)
 }
 

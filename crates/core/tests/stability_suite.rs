@@ -3,10 +3,9 @@
 //! balance error < 1 % of the input, overlap under the warning level, none
 //! lost, no NaN) or says in the summary's warnings that Hertz left small
 //! strain; a user dt at 2× the limit is refused before the run.
-//!
-//! Known open findings (docs/studies.md, "Stability"): restitution 0.1 at
-//! the default dt_safety 0.2 has a 5 % energy error (0.17 % at 0.1); it is
-//! not asserted here as if it were fine.
+//! Restitution 0.1 is among the stable members since the auto step carries
+//! the damped-stability factor (timestep/damping.rs): 5.2 % energy error
+//! without it at dt_safety 0.2.
 
 use soilpen_core::study::stability::{run_case, suite, StabilityCase, StabilityRow};
 use std::path::{Path, PathBuf};
@@ -40,6 +39,7 @@ fn auto_dt_members_are_stable_across_stiffness_size_packing_restitution() {
         "packing_loose",
         "packing_dense",
         "restitution_1",
+        "restitution_0.1",
     ] {
         let r = run(name);
         assert_eq!(r.verdict, "stable", "{name}: {r:?}");
