@@ -51,7 +51,8 @@ pub fn run(args: &CheckArgs) -> Result<(), String> {
             return Ok(());
         }
     }
-    let sim = Simulation::new(&scene, &base).map_err(|e| e.to_string())?;
+    let sim =
+        Simulation::new(&scene, &base).map_err(|e| e.in_scene_file(&args.scene).to_string())?;
     let n = sim.radii().len() as f64;
     let steps = (sim.duration() / sim.dt()).ceil();
     let threads = sim.threads().max(1) as f64;

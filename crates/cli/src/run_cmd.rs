@@ -110,7 +110,8 @@ pub fn run(args: &RunArgs) -> Result<(), String> {
     } else {
         prepare_output_dir(&out).map_err(|e| e.to_string())?;
     }
-    let mut sim = Simulation::new(&scene, &base).map_err(|e| e.to_string())?;
+    let mut sim =
+        Simulation::new(&scene, &base).map_err(|e| e.in_scene_file(&args.scene).to_string())?;
     let plan = RunPlan::new(&scene, &sim, Some(out.clone()));
     let total = (sim.duration() / sim.dt()).ceil() as u64;
     let bar = progress_bar(total, args.quiet);

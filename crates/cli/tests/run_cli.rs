@@ -308,3 +308,53 @@ radius_max = 1.3e-3
     }
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn an_unreachable_bed_density_names_the_scene_file_line_key_and_range() {
+    let d = scratch("unreachable");
+    let head = &SCENE[..SCENE.find("[[particles]]").unwrap()];
+    // Glass (2800 kg/m³) without friction pours to ~1590 kg/m³: 2500 is out of reach.
+    let text = head.replace("gravity = [0.0, 0.0, 0.0]", "gravity = [0.0, 0.0, -9.81]")
+        + r#"
+[bed]
+min = [0.0, 0.0, 0.0]
+max = [0.012, 0.012, 0.01]
+material = "glass"
+target_density = 2500.0
+
+[bed.radii]
+distribution = "uniform"
+radius_min = 1.0e-3
+radius_max = 1.3e-3
+"#;
+    let line = 1 + text
+        .lines()
+        .position(|l| l.starts_with("target_density"))
+        .unwrap();
+    let scene = write_scene(&d, &text);
+    let out = d.join("res");
+    for cmd in ["run", "check"] {
+        let mut args = vec![cmd, scene.to_str().unwrap()];
+        if cmd == "run" {
+            args.extend(["--out", out.to_str().unwrap(), "--quiet"]);
+        }
+        let o = run(&args);
+        let err = stderr(&o);
+        if cmd == "check" && o.status.success() {
+            // `check` does not generate a bed, so it cannot know yet.
+            continue;
+        }
+        assert!(!o.status.success(), "{cmd}: {err}");
+        // The file and line of the key, not `<scene>`; the key; what is valid.
+        let place = format!("{}:{line}:", scene.display());
+        assert!(err.contains(&place), "{cmd}: {err} (wanted {place})");
+        assert!(!err.contains("<scene>"), "{cmd}: {err}");
+        assert!(err.contains("`bed.target_density`"), "{cmd}: {err}");
+        assert!(
+            err.contains("cannot be reached")
+                && (err.contains("expected a target") || err.contains("raise bed.")),
+            "{cmd}: {err}"
+        );
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}

@@ -63,3 +63,19 @@ impl From<StabilityError> for EngineError {
         EngineError::Stability(e)
     }
 }
+
+impl EngineError {
+    /// A scene error placed in the scene file `path` (see
+    /// [`SceneError::in_file`]; the file is read for the key's line, best
+    /// effort); other errors unchanged. For callers that assemble a scene
+    /// loaded from a file: `Simulation::new` only sees the scene.
+    pub fn in_scene_file(self, path: &std::path::Path) -> Self {
+        match self {
+            EngineError::Scene(e) => {
+                let text = std::fs::read_to_string(path).ok();
+                EngineError::Scene(e.in_file(path, text.as_deref()))
+            }
+            other => other,
+        }
+    }
+}

@@ -37,9 +37,20 @@ fn vec3<'py>(py: Python<'py>, v: Option<[f64; 3]>) -> Option<Bound<'py, PyArray1
     v.map(|v| PyArray1::from_vec(py, v.to_vec()))
 }
 
-fn build(py: Python<'_>, scene: Scene, base_dir: &Path) -> PyResult<Simulation> {
+/// Assembles `scene`; `file`: the scene file it was read from, named in
+/// scene errors found while assembling (a `[bed]` that cannot be made).
+fn build(
+    py: Python<'_>,
+    scene: Scene,
+    base_dir: &Path,
+    file: Option<&Path>,
+) -> PyResult<Simulation> {
     let inner = py
         .detach(|| CoreSimulation::new(&scene, base_dir))
+        .map_err(|e| match file {
+            Some(f) => e.in_scene_file(f),
+            None => e,
+        })
         .map_err(|e| engine_error(py, &e))?;
     Ok(Simulation {
         inner,
@@ -74,7 +85,7 @@ impl Simulation {
     fn from_toml(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
         let scene = Scene::from_toml_file(&path).map_err(|e| scene_error(py, &e))?;
         let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
-        build(py, scene, &base)
+        build(py, scene, &base, Some(&path))
     }
 
     /// Validates and assembles a scene given as a dict of the TOML structure;
@@ -86,7 +97,7 @@ impl Simulation {
             .call_method1("to_json", (scene,))?
             .extract()?;
         let scene = Scene::from_json_str(&json).map_err(|e| scene_error(py, &e))?;
-        build(py, scene, &std::env::current_dir()?)
+        build(py, scene, &std::env::current_dir()?, None)
     }
 
     /// Advances `n` time steps.

@@ -1,7 +1,7 @@
 //! Scene errors: what is wrong, where (file, line, column, key), what would be valid.
 
 use std::fmt;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Where in a scene something was found.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
@@ -97,6 +97,25 @@ impl SceneError {
             SceneError::Io { .. } => "",
             SceneError::Syntax { key, .. } | SceneError::Invalid { key, .. } => key,
         }
+    }
+
+    /// The error placed in the scene file `path` where it has no file yet
+    /// (errors found after loading, e.g. while a `[bed]` is generated):
+    /// the file, and the line and column of its key when `text` (the
+    /// file's content) is given. Errors that already name a file are kept.
+    pub fn in_file(mut self, path: &Path, text: Option<&str>) -> Self {
+        let key = self.key().to_string();
+        if let Some(loc) = self.location_mut() {
+            if loc.file.is_none() {
+                loc.file = Some(path.to_path_buf());
+                if let Some(off) = text.and_then(|t| super::spans::offset_of(t, &key)) {
+                    let (line, column) = super::spans::line_column(text.unwrap_or(""), off);
+                    loc.line = Some(line);
+                    loc.column = Some(column);
+                }
+            }
+        }
+        self
     }
 
     pub(crate) fn location_mut(&mut self) -> Option<&mut Location> {
