@@ -15,7 +15,13 @@
 //! the stored energy), `warnings`; with a `[reference]`, `reference` (the
 //! table as given) and `error`: per measured distance the signed relative
 //! error `(simulated − measured) / measured` (`null` where the measured
-//! value is 0 or nothing was simulated), and `skidding_agrees`.
+//! value is 0 or nothing was simulated), and `skidding_agrees`. After a
+//! **ricochet** the final depths say where the projectile went after it
+//! came back out (`horizontal_m` negative, `normal_m` 0), so the errors of
+//! `horizontal_m` and `normal_m` compare the largest depths reached
+//! (`penetration.max_horizontal_m`, `penetration.max_normal_m`) instead,
+//! `error.basis` says which (`"final"` or `"largest depth (ricochet)"`) and a
+//! warning says so.
 //! With a deformable projectile, `projectile.fe` ([`fe_summary`]): the
 //! largest effective plastic strain and its element, the largest von Mises
 //! stress at the end and the peak over the run with their elements, the
@@ -145,12 +151,24 @@ pub fn summary_json(sim: &Simulation, input: &SummaryInput) -> Value {
     let horizontal = m.map(|m| m.depth_along_line);
     let vertical = m.map(|m| m.deviation_across_line);
     let normal = m.map(|m| m.normal_depth);
+    let max_horizontal = m.map(|m| m.max_depth_along_line);
+    let max_normal = m.map(|m| m.max_normal_depth);
+    let ricochet = m.is_some_and(|m| m.outcome == ImpactOutcome::Ricochet);
     // A run cut short has not shown whether the projectile skids: say so
     // (null) rather than report "did not skid".
     let finished = matches!(input.end, RunEnd::Completed);
     let skidding = m.filter(|_| finished).map(|m| m.skidding());
     let mut warnings: Vec<String> = sim.warnings().to_vec();
     warnings.extend(input.warnings.iter().cloned());
+    if ricochet && input.reference.is_some() {
+        warnings.push(format!(
+            "warning: the projectile ricocheted (final depth along the line of flight {:.4e} m, normal {:.4e} m): error.horizontal_m and error.normal_m compare the largest depths reached ({:.4e} m along the line, {:.4e} m normal) with the reference",
+            horizontal.unwrap_or(0.0),
+            normal.unwrap_or(0.0),
+            max_horizontal.unwrap_or(0.0),
+            max_normal.unwrap_or(0.0)
+        ));
+    }
     let (completed, interrupted, aborted) = match input.end {
         RunEnd::Completed => (true, false, None),
         RunEnd::Interrupted => (false, true, None),
@@ -162,7 +180,8 @@ pub fn summary_json(sim: &Simulation, input: &SummaryInput) -> Value {
             "horizontal_m": horizontal,
             "vertical_m": vertical,
             "normal_m": normal,
-            "max_normal_m": m.map(|m| m.max_normal_depth),
+            "max_horizontal_m": max_horizontal,
+            "max_normal_m": max_normal,
             "entry_time_s": m.and_then(|m| m.entry_time),
             "stop_time_s": m.and_then(|m| m.stop_time),
             "resting_point": m.map(|m| v3(m.final_point)),
@@ -220,10 +239,16 @@ pub fn summary_json(sim: &Simulation, input: &SummaryInput) -> Value {
     }
     if let Some(r) = input.reference {
         s["reference"] = serde_json::to_value(r).unwrap_or(Value::Null);
+        let (h, z, basis) = if ricochet {
+            (max_horizontal, max_normal, "largest depth (ricochet)")
+        } else {
+            (horizontal, normal, "final")
+        };
         s["error"] = json!({
-            "horizontal_m": relative(horizontal, r.horizontal_m),
+            "horizontal_m": relative(h, r.horizontal_m),
             "vertical_m": relative(vertical, r.vertical_m),
-            "normal_m": relative(normal, r.normal_m),
+            "normal_m": relative(z, r.normal_m),
+            "basis": basis,
             "skidding_agrees": match (skidding, r.skidding) {
                 (Some(a), Some(b)) => Some(a == b),
                 _ => None,

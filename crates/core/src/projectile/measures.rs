@@ -19,6 +19,9 @@
 //!   `penetration.horizontal_m`): `(x_f − x_s)·d + lead`, the travel of the
 //!   foremost point beyond the entry point (the foremost point's own line of
 //!   flight is the centre's, shifted along `d`, so it enters at `x_s` too);
+//!   its largest value from the entry on is kept as well
+//!   (`penetration.max_horizontal_m`: after a ricochet the final one is
+//!   negative, the projectile having come back out);
 //! - **deviation across it** (the seed's "vertical",
 //!   `penetration.vertical_m`): `|(x_f − x_s) − ((x_f − x_s)·d) d|`, with the
 //!   vector kept for a signed component;
@@ -119,6 +122,10 @@ pub struct PenetrationMeasures {
     pub entry_time: Option<f64>,
     /// Depth along the line of flight (`penetration.horizontal_m`) \[m\].
     pub depth_along_line: f64,
+    /// Largest depth along the line of flight from the entry on
+    /// (`penetration.max_horizontal_m`; the final depth where it never
+    /// entered) \[m\].
+    pub max_depth_along_line: f64,
     /// Deviation across the line of flight (`penetration.vertical_m`) \[m\].
     pub deviation_across_line: f64,
     /// The deviation as a vector (normal to `d`) \[m\].
@@ -230,11 +237,18 @@ pub fn measure(
             }
         }
     };
+    let depth_along = |x: &V3| (x - entry_point).dot(&d) + extent.lead;
+    let max_along = entry.map_or(along + extent.lead, |k0| {
+        samples[k0..]
+            .iter()
+            .fold(f64::NEG_INFINITY, |m, s| m.max(depth_along(&s.position)))
+    });
     Ok(PenetrationMeasures {
         line_of_flight: d,
         entry_point,
         entry_time: entry.map(|k| samples[k].time),
         depth_along_line: along + extent.lead,
+        max_depth_along_line: max_along,
         deviation_across_line: dev.norm(),
         deviation_vector: dev,
         normal_depth: depth_of(&fin.position),
@@ -435,6 +449,30 @@ mod tests {
         assert!(m.skidding());
         assert!(m.stop_time.is_none());
         assert_eq!(m.final_point, traj.last().unwrap().position);
+    }
+
+    #[test]
+    fn a_ball_that_comes_back_out_keeps_its_largest_depth() {
+        // Straight down at 10 m/s from z = 0.05, the centre down to −0.005
+        // (the front 0.02 below the entry point), then straight back up.
+        let ext = ball_extent();
+        let traj: Vec<_> = (0..=200)
+            .map(|k| {
+                let t = k as f64 * 1e-4;
+                let (z, vz) = if k <= 100 {
+                    (0.05 - 0.055 * t / 0.01, -10.0)
+                } else {
+                    (-0.005 + 0.055 * (t - 0.01) / 0.01, 10.0)
+                };
+                sample(t, V3::new(0.0, 0.0, z), V3::new(0.0, 0.0, vz))
+            })
+            .collect();
+        let m = measure(&traj, &ground(), &ext, &SkidCriteria::for_diameter(D)).unwrap();
+        assert_eq!(m.outcome, ImpactOutcome::Ricochet);
+        // Final: the front 0.05 − 0.015 = 0.035 above the entry point.
+        assert!((m.depth_along_line + 0.035).abs() < 1e-12, "{m:?}");
+        // Largest: −(−0.005) + 0.015 = 0.02 (a sample lies at the turn).
+        assert!((m.max_depth_along_line - 0.02).abs() < 1e-12, "{m:?}");
     }
 
     #[test]
