@@ -8,7 +8,9 @@
 //! | leaving `guards.domain` | each particle (it is removed from the run) | more than half of the particles gone |
 //! | energy growth without input: `−balance / scale` | `guards.energy_growth_warn` | `guards.energy_growth_abort` |
 //!
-//! The energy scale is `max(E₀, |W_gravity| + dissipated, stored)`. Warnings
+//! The energy scale is `max(E₀, |W_gravity| + dissipated, stored)`; the
+//! balance books gravity work as input, so grains falling from rest do not
+//! count as growth (`tests/energy_growth_guard.rs`). Warnings
 //! are deduplicated per quantity: the first is kept, later ones are counted.
 //! An abort is a [`StabilityError`] naming the quantity, the particle (input
 //! index), the step and the time; the simulation keeps the state of that step.
