@@ -176,6 +176,29 @@ def test_scene_error_carries_line_and_key(tmp_path):
     assert "auto" in str(err)
 
 
+def test_unreachable_bed_density_names_the_scene_file(tmp_path):
+    # Found while the bed is generated (after loading), yet placed in the file.
+    text = "\n".join([
+        "[simulation]", "duration = 1.0e-5", "gravity = [0.0, 0.0, -9.81]", "",
+        "[[materials]]", 'name = "glass"', "youngs_modulus = 4.8e10", "poisson_ratio = 0.2",
+        "density = 2800.0", "",
+        "[[interactions]]", 'materials = ["glass", "glass"]', 'model = "hertz-mindlin"',
+        "restitution = 0.5", "friction = 0.3", "",
+        "[bed]", "min = [0.0, 0.0, 0.0]", "max = [0.012, 0.012, 0.01]", 'material = "glass"',
+        "target_density = 2600.0", "",
+        "[bed.radii]", 'distribution = "uniform"', "radius_min = 1.0e-3", "radius_max = 1.3e-3", "",
+    ])
+    scene = tmp_path / "dense.toml"
+    scene.write_text(text)
+    with pytest.raises(soilpen.SceneError) as info:
+        soilpen.Simulation.from_toml(str(scene))
+    err = info.value
+    line = text.splitlines().index("target_density = 2600.0") + 1
+    assert err.file.endswith("dense.toml") and err.line == line, str(err)
+    assert err.key == "bed.target_density"
+    assert "<scene>" not in str(err) and "expected a target below" in str(err)
+
+
 def test_dict_scene_error_names_key():
     bad = two_spheres()
     bad["particles"][1]["radius"] = -1.0
