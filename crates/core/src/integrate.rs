@@ -67,10 +67,53 @@ pub fn kick(s: &mut ParticleStore, g: V3, h: f64, rotation: bool) -> Option<usiz
 
 /// The closing kick of a step for one block, after its forces are complete:
 /// [`kick`] restricted to particles `c·BLOCK ..` (the slices are that block's),
-/// in one pass over the block (bit-identical to [`kick_v`] then [`kick_w`]).
+/// in one pass over the block (bit-identical to [`kick_v`] then [`kick_w`]),
+/// in the AVX2 build where the CPU has it ([`crate::cpu`]).
 #[allow(clippy::too_many_arguments)]
 #[inline]
 pub fn kick_block(
+    v: &mut [V3],
+    w: &mut [V3],
+    f: &[V3],
+    t: &[V3],
+    im: &[f64],
+    ii: &[f64],
+    a: &[bool],
+    g: V3,
+    h: f64,
+    rotation: bool,
+) -> Option<usize> {
+    #[cfg(target_arch = "x86_64")]
+    if crate::cpu::wide() {
+        // SAFETY: `wide()` has checked that this CPU has AVX2.
+        return unsafe { kick_block_avx2(v, w, f, t, im, ii, a, g, h, rotation) };
+    }
+    kick_body(v, w, f, t, im, ii, a, g, h, rotation)
+}
+
+/// [`kick_body`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+fn kick_block_avx2(
+    v: &mut [V3],
+    w: &mut [V3],
+    f: &[V3],
+    t: &[V3],
+    im: &[f64],
+    ii: &[f64],
+    a: &[bool],
+    g: V3,
+    h: f64,
+    rotation: bool,
+) -> Option<usize> {
+    kick_body(v, w, f, t, im, ii, a, g, h, rotation)
+}
+
+/// [`kick_block`]'s loop.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn kick_body(
     v: &mut [V3],
     w: &mut [V3],
     f: &[V3],
@@ -235,8 +278,6 @@ fn open_body<const ROT: bool>(
     let mut r = DriftReport::default();
     for l in 0..n {
         let active = a[l];
-        let gl = if active { g } else { V3::zeros() };
-        let dv = (f[l] * im[l] + gl) * h;
         if ROT {
             let dw = t[l] * (ii[l] * h);
             if active {
@@ -245,9 +286,11 @@ fn open_body<const ROT: bool>(
             wp[l] = w[l] + dw;
         }
         if !active {
-            vp[l] = v[l] + dv;
+            // No gravity on a removed particle (`+ 0` kept: `-0 + 0 = +0`).
+            vp[l] = v[l] + (f[l] * im[l] + V3::zeros()) * h;
             continue;
         }
+        let dv = (f[l] * im[l] + g) * h;
         v[l] += dv;
         if bad.is_none() && !finite(&v[l]) {
             bad = Some(l);
