@@ -72,7 +72,7 @@ fn grain_on_block(e_body: f64, h: f64) -> (f64, f64) {
 }
 
 #[test]
-fn a_grain_on_an_fe_block_follows_hertz_with_the_combined_stiffness() {
+fn a_grain_on_an_fe_block_converges_to_hertz_with_the_combined_stiffness() {
     let r = 0.005f64;
     let m = 2500.0 * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
     let m_b = 2500.0 * std::f64::consts::PI * 0.015f64.powi(2) * 0.015;
@@ -82,37 +82,49 @@ fn a_grain_on_an_fe_block_follows_hertz_with_the_combined_stiffness() {
         let e_star = 1.0 / (c + (1.0 - 0.09) / e_body);
         2.8683 * (m_star * m_star / (r * e_star * e_star * 1.0)).powf(0.2)
     };
-    for (e_body, hs) in [(1.0e10, [0.005, 0.0025]), (1.0e9, [0.005, 0.0025])] {
-        let mut times = Vec::new();
-        for h in hs {
-            let (t, v_out) = grain_on_block(e_body, h);
-            times.push(t);
-            println!(
-                "E_b/E_p = {:.0}, h = {h:e}: contact time {t:.4e} s, Hertz combined {:.4e} s ({:+.2} %), particle alone {:.4e} s; rebound {v_out:.4} m/s",
-                e_body / 1e8,
-                tc(e_body),
-                100.0 * (t / tc(e_body) - 1.0),
-                tc(f64::INFINITY)
-            );
-            // The body's compliance enters the contact time as E*^(-2/5):
-            // at E_b = 10 E_p the combined Hertz time is 3.9 % longer than
-            // the grain's alone, at 100 E_p 0.4 %. Measured (contact time vs
-            // combined Hertz): 100 E_p −0.37 % (h = 5 mm), +0.15 % (2.5 mm);
-            // 10 E_p −1.28 %, +1.43 %. The one-feature contact puts the
-            // force on one triangle's nodes: a mesh coarser than the Hertz
-            // contact radius (a ≈ 0.8 mm here) is stiffer, a finer one softer
-            // than Hertz (h = 1.25 mm: +4.2 %, the point-load limit), so the
-            // reference is bracketed by h ≈ 3–6 a, not approached as h → 0.
-            // Tolerance: 2 % (10 E_p; ignoring the body would be −3.7 %),
-            // 0.5 % (100 E_p).
-            let tol = if e_body > 5e9 { 0.005 } else { 0.02 };
-            assert!((t / tc(e_body) - 1.0).abs() < tol, "h = {h}: {t:e} s");
-            // Restitution 1: the grain rebounds at 0.90–0.91 m/s, the rest
-            // ringing in the block (m_b = 8 m): it must not gain energy.
-            assert!(v_out > 0.85 && v_out < 1.0, "{v_out}");
-        }
-        assert!(times[0] < times[1], "refining the mesh softens the surface");
-    }
+    let run = |e_body: f64, h: f64| {
+        let (t, v_out) = grain_on_block(e_body, h);
+        let err = t / tc(e_body) - 1.0;
+        println!(
+            "E_b/E_p = {:.0}, h = {h:e}: contact time {t:.4e} s, Hertz combined {:.4e} s ({:+.2} %), particle alone {:.4e} s; rebound {v_out:.4} m/s",
+            e_body / 1e8,
+            tc(e_body),
+            100.0 * err,
+            tc(f64::INFINITY)
+        );
+        // Restitution 1: the grain rebounds at 0.88–0.91 m/s, the rest
+        // ringing in the block (m_b = 8 m): it must not gain energy.
+        assert!(v_out > 0.85 && v_out < 1.0, "{v_out}");
+        err
+    };
+    // E_b = E_p: the body holds half the compliance (the combined Hertz
+    // time is 2^(2/5) = 1.32 times the grain's alone), a strong test of the
+    // FE surface's compliance. The contact radius a ≈ 1.2–1.5 mm; at h = 5,
+    // 2.5, 1.25 mm the displacement FE is stiffer than the half-space and
+    // converges from below, about linearly in h: measured −15.9, −8.4,
+    // −4.8 % (differences 7.5, 3.7 %: order 1.0; Richardson's limit −1.2 %).
+    let e: Vec<f64> = [0.005, 0.0025, 0.00125]
+        .iter()
+        .map(|&h| run(1.0e8, h))
+        .collect();
+    assert!(e.iter().all(|&e| e < 0.0), "from below: {e:?}");
+    // Each halving of h at least 1.6 times closer (first order: 2).
+    assert!(e[0] / e[1] > 1.6 && e[1] / e[2] > 1.6, "{e:?}");
+    // Richardson with the observed order: the limit within 2 % of Hertz
+    // (the rest: steps of dt ≈ 1e-6 s on each end of a 4.6e-4 s contact,
+    // the block's finite size, the patch quadrature).
+    let p = ((e[1] - e[0]) / (e[2] - e[1])).log2();
+    let limit = e[2] + (e[2] - e[1]) / (2f64.powf(p) - 1.0);
+    println!(
+        "observed order {p:.2}, Richardson limit {:+.2} %",
+        100.0 * limit
+    );
+    assert!(limit.abs() < 0.02, "{limit}");
+    // A stiff body (E_b = 100 E_p, steel against a soft grain): its share
+    // of the contact time is 0.4 %, so even the coarse mesh, stiffer than
+    // the body (as above, −16 % × the share), is within 1 % (measured
+    // −0.54 % at h = 5 mm).
+    assert!(run(1.0e10, 0.005).abs() < 0.01);
 }
 
 /// A cluster of 196 grains (r = 2 mm, 7 × 7 × 4, at rest, no gravity, no

@@ -9,7 +9,7 @@
 use super::fe::body::{ElementInverted, FeBody};
 use super::fe::gmsh;
 use super::fe::mesher::mesh_shape;
-use super::fe::surface_coupling::SurfaceCoupling;
+use super::fe::surface_coupling::{particle_share_factor, SurfaceCoupling};
 use super::fe::{fe_walls, FeMaterial, FeWall, Hardening, HourglassControl, HourglassForm};
 use super::spec::ProjectileSpec;
 use crate::contact::V3;
@@ -136,7 +136,7 @@ impl DeformableProjectile {
 
     /// Stable-step limit of the particle–surface contacts: the Hertz
     /// contact time of the smallest grain of each material against a flat
-    /// of infinite mass (the particle's compliance alone, `R* = r`) at the
+    /// of infinite mass (the law's modulus, the particle's share, `R* = r`) at the
     /// approach speed `v` (linear: `π √(m/k_n)`).
     pub fn contact_time_limits(
         &self,
@@ -160,7 +160,9 @@ impl DeformableProjectile {
             };
             let law = &table.laws[l];
             let mat = &table.materials[a];
-            let e = mat.youngs_modulus / (1.0 - mat.poisson_ratio * mat.poisson_ratio);
+            // The law's modulus (the particle's share of the approach).
+            let e = mat.youngs_modulus / (1.0 - mat.poisson_ratio * mat.poisson_ratio)
+                * particle_share_factor(mat, &table.materials[material]);
             let tc = match law.class.model {
                 crate::scene::ContactModelKind::HertzMindlin if v > 0.0 => {
                     crate::contact::hertz_mindlin::hertz_impact(e, *r, *m, v).2

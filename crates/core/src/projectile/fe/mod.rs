@@ -10,10 +10,12 @@
 //! - [`material`]: linear elastic, J2 with linear or Johnson–Cook hardening;
 //! - [`wall_contact`]: FE nodes against rigid walls (kinematic);
 //! - [`particle_contact`]: a particle against the surface triangles;
+//! - [`contact_patch`]: its force spread over the nodes (point or Hertz patch);
 //! - [`surface_coupling`]: the surface against the particles in the time loop;
 //! - [`body`]: the body, its time step and its energy books.
 
 pub mod body;
+pub mod contact_patch;
 pub mod gmsh;
 pub mod hex8;
 pub mod hourglass;

@@ -14,11 +14,15 @@
 //! Force: the pair's law through [`crate::contact::kernel::evaluate`], with
 //! the wall convention (`a_i = r − δ`, `a_j = 0`), the surface velocity
 //! `Σ w_k v_k`, `R* = r` (the facets are flat), and the apparent mass of the
-//! surface point `m_c = (Σ w_k²/m_k)⁻¹` in `m*`. The reaction `−F` goes to
-//! the nodes as `−w_k F`: `Σ_k` of it is `−F` and its moment `Σ x_k × (−w_k F)
-//! = −q × F`, since `q = Σ w_k x_k` — force and moment are conserved exactly
+//! surface point `m_c = (Σ w_k²/m_k)⁻¹` in `m*`. The weights `w_k`
+//! ([`super::contact_patch`]): the barycentric weights of `q` on its
+//! triangle for a contact radius small against the facet, else Hertz's
+//! pressure over the contact patch. The reaction `−F` goes to the nodes as
+//! `−w_k F` (plus, for a patch, a self-equilibrated couple): `Σ_k` of it is
+//! `−F` and its moment is `−q × F` — force and moment are conserved exactly
 //! (the particle's rolling torque, if any, has no nodal counterpart).
 
+use super::contact_patch::{nodal_reactions, patch_weights, NodeWeights, Patch, PATCH_NODES};
 use crate::contact::kernel::{evaluate, ContactInput};
 use crate::contact::{ContactStats, NormalLaw, RollingMode, TangentialMode, V3};
 use crate::materials::PairParams;
@@ -131,8 +135,10 @@ pub struct SurfaceContact {
     pub force: V3,
     /// Torque on the particle about its centre \[N·m\].
     pub torque: V3,
-    /// The triangle's nodes and the force on each \[N\].
-    pub nodal: [(u32, V3); 3],
+    /// The nodes and the force on each \[N\]: `nodal[..nodes]`.
+    pub nodal: [(u32, V3); PATCH_NODES],
+    /// Nodes loaded.
+    pub nodes: usize,
     /// Overlap \[m\].
     pub overlap: f64,
     /// Contact point \[m\].
@@ -141,9 +147,19 @@ pub struct SurfaceContact {
     pub normal: V3,
 }
 
+impl SurfaceContact {
+    /// The nodes and the reaction on each \[N\].
+    pub fn nodal(&self) -> &[(u32, V3)] {
+        &self.nodal[..self.nodes]
+    }
+}
+
 /// The contact of `particle` with triangle `tri` (outward, nodes `tri`) at
 /// its closest point `tp`, or `None` if they do not touch. `hist`: the
-/// pair's spring histories and δ_max (as for every contact).
+/// pair's spring histories and δ_max (as for every contact). `patch`: the
+/// surface triangles, the particle's candidates among them and the contact
+/// radius over `√(r δ)`, to spread the load over the contact patch; `None`:
+/// the point split on `tri`.
 #[allow(clippy::too_many_arguments)]
 #[inline]
 pub fn surface_contact<L: NormalLaw, T: TangentialMode, R: RollingMode>(
@@ -152,6 +168,7 @@ pub fn surface_contact<L: NormalLaw, T: TangentialMode, R: RollingMode>(
     tri: [u32; 3],
     tp: &TrianglePoint,
     s: &SurfaceState,
+    patch: Option<Patch>,
     hist: (&mut V3, &mut V3, &mut V3, &mut f64),
     dt: f64,
     stats: &mut ContactStats,
@@ -173,11 +190,24 @@ pub fn surface_contact<L: NormalLaw, T: TangentialMode, R: RollingMode>(
     if delta <= 0.0 {
         return None;
     }
-    let w = tp.weights;
-    let blend = |f: &[V3]| (0..3).fold(V3::zeros(), |acc, k| acc + f[tri[k] as usize] * w[k]);
-    let inv_mc: f64 = (0..3).map(|k| w[k] * w[k] / s.mass[tri[k] as usize]).sum();
+    let weights = match patch {
+        Some(p) => {
+            let a = p.scale * (ri * delta).sqrt();
+            patch_weights(
+                &tp.point,
+                a,
+                tri,
+                tp.weights,
+                p.triangles,
+                s.x,
+                p.candidates,
+            )
+        }
+        None => NodeWeights::point(tri, tp.weights),
+    };
+    let blend = |f: &[V3]| weights.blend(f);
     let mi = particle.mass;
-    let m_star = mi / (1.0 + mi * inv_mc);
+    let m_star = mi / (1.0 + mi / weights.apparent_mass(s.mass));
     let spin = T::ACTIVE || R::ACTIVE;
     let c_in = ContactInput {
         n,
@@ -222,10 +252,17 @@ pub fn surface_contact<L: NormalLaw, T: TangentialMode, R: RollingMode>(
     let (ht, hr, hm, hn) = hist;
     let (f, t_i, _) = evaluate::<L, T, R>(params, &c_in, ht, hr, hm, hn, dt, stats);
     stats.contacts += 1;
+    let mut nodal = [(0, V3::zeros()); PATCH_NODES];
+    let nodes = nodal_reactions(&weights, &f, &tp.point, s.x, &mut nodal).unwrap_or_else(|| {
+        let point = NodeWeights::point(tri, tp.weights);
+        // The point split needs no couple: always Some.
+        nodal_reactions(&point, &f, &tp.point, s.x, &mut nodal).unwrap_or(0)
+    });
     Some(SurfaceContact {
         force: f,
         torque: t_i,
-        nodal: std::array::from_fn(|k| (tri[k], -f * w[k])),
+        nodal,
+        nodes,
         overlap: delta,
         point: tp.point,
         normal: n,
@@ -310,6 +347,7 @@ mod tests {
             [0, 1, 2],
             &tp,
             &s,
+            None,
             (&mut ht, &mut hr, &mut hm, &mut 0.0),
             1e-6,
             &mut stats,
@@ -322,11 +360,11 @@ mod tests {
         // Action = reaction: nodal forces sum to −F and their moment about
         // any point equals that of −F at the contact point; with the
         // particle's torque the total moment vanishes (round-off).
-        let sum: V3 = c.nodal.iter().map(|(_, f)| f).sum();
+        let sum: V3 = c.nodal().iter().map(|(_, f)| f).sum();
         assert!((sum + c.force).norm() < 1e-14 * c.force.norm());
         let o = V3::new(0.3, -2.0, 1.0);
         let moment: V3 = c
-            .nodal
+            .nodal()
             .iter()
             .map(|(k, f)| (x[*k as usize] - o).cross(f))
             .sum();

@@ -29,11 +29,25 @@
 //! Thornton's δ_max) follows it as it slides from triangle to triangle. Keyed by input id
 //! across builds; cleared when the contact opens, as the particle kernel does.
 //!
-//! **Stiffness**: the FE body supplies its own compliance, so the law uses
-//! the particle's alone: `E* = E_p/(1 − ν_p²)`, `G* = E_p/(2(2 − ν_p)(1 +
-//! ν_p))` (and `damping_tn` from them); restitution, friction and rolling
-//! come from the pair's `[[interactions]]` entry; a linear law's `k_n`, `k_t`
-//! are used as given (a spring in series with the body).
+//! **Stiffness**: the FE body supplies its own compliance, so the law
+//! carries the particle's share of the Hertz approach only. In the Hertz
+//! contact of the grain with a half-space, the approach `δ` splits as
+//! `δ_p = (E*/E_p*) δ` (the grain) plus `δ_b = (E*/E_b*) δ` (the body), `E*`
+//! combined; so `F = 4/3 E* √r δ^(3/2)` is, in the grain's share,
+//! `F = 4/3 E_p* √(1 + E_p*/E_b*) √r δ_p^(3/2)`: the law's `E*` is the
+//! particle's `E_p/(1 − ν_p²)` times [`particle_share_factor`]. (Hertz
+//! against a rigid flat with the grain's `E_p*` alone, in series with the
+//! body, would count the grain's compliance twice over: converged, +7.6 %
+//! on the contact time at `E_b = E_p`, +1.7 % at `E_b = 10 E_p`.) `G*` is
+//! the particle's `E_p/(2(2 − ν_p)(1 + ν_p))` (and `damping_tn` from them);
+//! restitution, friction and rolling come from the pair's `[[interactions]]`
+//! entry; a linear law's `k_n`, `k_t` are used as given (a spring in series
+//! with the body).
+//!
+//! **Load on the nodes** ([`super::contact_patch`]): the point split on the
+//! closest triangle, or Hertz's pressure over the contact patch of radius
+//! `a = √(r δ) √(1 + E_p*/E_b*)` (`= √(r (δ_p + δ_b))`), when `a` is not
+//! small against the facets.
 //!
 //! **Books**: the contact stats (spring energy, damping, friction, rolling)
 //! merge into the step's stats as the rigid projectile's do; the work of the
@@ -41,12 +55,13 @@
 //! as the body's kinetic and internal energy), so it is *not* booked into the
 //! body's `external` work (which stays the work of gravity).
 
+use super::contact_patch::Patch;
 use super::particle_contact::{closest_on_surface, closest_point, surface_contact};
 use super::particle_contact::{SurfaceContact, SurfaceState};
 use super::FeBody;
 use crate::contact::rolling::{book_last_work, last_spin};
 use crate::contact::{ContactStats, NormalLaw, RollingMode, TangentialMode, V3};
-use crate::materials::{LawClass, MaterialTable, PairParams};
+use crate::materials::{LawClass, Material, MaterialTable, PairParams};
 use crate::particles::ParticleStore;
 use crate::projectile::contact::ParticleKinematics;
 use crate::scene::ContactModelKind;
@@ -92,6 +107,8 @@ struct Slot {
 /// The particle arrays a kernel reads (internal order).
 struct View<'a> {
     p: &'a ParticleStore,
+    /// Contact radius over `√(r δ)`, per particle material.
+    patch_scale: &'a [f64],
     tris: &'a [u32],
     triangles: &'a [[u32; 3]],
     surface: SurfaceState<'a>,
@@ -158,6 +175,11 @@ impl<L: NormalLaw, T: TangentialMode, R: RollingMode> SurfaceClass for ClassKern
                     tri,
                     &tp,
                     s,
+                    Some(Patch {
+                        triangles: v.triangles,
+                        candidates: cands,
+                        scale: v.patch_scale[p.material[i] as usize],
+                    }),
                     (&mut c.hist_t, &mut c.hist_r, &mut c.hist_m, &mut c.hist_n),
                     dt,
                     &mut stats,
@@ -201,15 +223,50 @@ fn make_class(
     crate::contact::dispatch_law_class!(class, k)
 }
 
-/// The pair's law with the particle's compliance alone (module notes).
-fn particle_only(law: &PairParams, model: ContactModelKind, e: f64, nu: f64) -> PairParams {
+/// Plane-strain modulus `E/(1 − ν²)` \[Pa\].
+fn plane_modulus(m: &Material) -> f64 {
+    m.youngs_modulus / (1.0 - m.poisson_ratio * m.poisson_ratio)
+}
+
+/// `√(1 + E_p*/E_b*)`: the factor on the particle's modulus `E_p*` of its
+/// law against the FE surface, and on `√(r δ)` for the contact radius
+/// (module notes, **Stiffness**). `E_p*`, `E_b*`: plane-strain moduli.
+pub fn particle_share_factor(particle: &Material, body: &Material) -> f64 {
+    (1.0 + plane_modulus(particle) / plane_modulus(body)).sqrt()
+}
+
+/// The pair's law with the particle's own share of the Hertz approach
+/// (module notes): `E* = E_p* √(1 + E_p*/E_b*)`, `G*` the particle's alone.
+fn particle_only(
+    law: &PairParams,
+    model: ContactModelKind,
+    m: &Material,
+    body: &Material,
+) -> PairParams {
     let mut p = *law;
     if model == ContactModelKind::HertzMindlin {
-        p.e_star = e / (1.0 - nu * nu);
+        let (e, nu) = (m.youngs_modulus, m.poisson_ratio);
+        p.e_star = plane_modulus(m) * particle_share_factor(m, body);
         p.g_star = e / (2.0 * (2.0 - nu) * (1.0 + nu));
         p.damping_tn = (4.0 * p.g_star / p.e_star).sqrt();
     }
     p
+}
+
+/// Per particle material, the Hertz contact radius over `√(r δ)`:
+/// [`particle_share_factor`] (a linear law: 1, `a = √(r δ)`).
+fn patch_scales(table: &MaterialTable, body: usize) -> Vec<f64> {
+    let b = &table.materials[body];
+    (0..table.materials.len())
+        .map(
+            |a| match table.law_of(a, body).map(|l| table.laws[l].class.model) {
+                Some(ContactModelKind::HertzMindlin) => {
+                    particle_share_factor(&table.materials[a], b)
+                }
+                _ => 1.0,
+            },
+        )
+        .collect()
 }
 
 /// A particle that moved more than its radius relative to the surface in a step.
@@ -227,6 +284,7 @@ pub struct Tunnelling {
 #[derive(Clone)]
 pub struct SurfaceCoupling {
     classes: Vec<Arc<dyn SurfaceClass>>,
+    patch_scale: Vec<f64>,
     torque_on_particles: bool,
     skin: f64,
     candidates: Vec<SurfaceCandidate>,
@@ -256,18 +314,18 @@ impl SurfaceCoupling {
     pub fn new(table: &MaterialTable, material: usize, skin: f64) -> Self {
         let classes: Vec<_> = table
             .classes_against(material, |a, law| {
-                let m = &table.materials[a];
                 particle_only(
                     &law.params,
                     law.class.model,
-                    m.youngs_modulus,
-                    m.poisson_ratio,
+                    &table.materials[a],
+                    &table.materials[material],
                 )
             })
             .into_iter()
             .map(|(k, params, param_of)| make_class(k, params, param_of))
             .collect();
         Self {
+            patch_scale: patch_scales(table, material),
             torque_on_particles: classes.iter().any(|c| c.torque()),
             classes,
             skin,
@@ -382,6 +440,7 @@ impl SurfaceCoupling {
         self.slots.resize(self.candidates.len(), Slot::default());
         let view = View {
             p,
+            patch_scale: &self.patch_scale,
             tris: &self.tris,
             triangles: &body.surface().triangles,
             surface: SurfaceState {
@@ -411,7 +470,7 @@ impl SurfaceCoupling {
                 continue;
             };
             own.merge(&s.stats);
-            for (n, fk) in &k.nodal {
+            for (n, fk) in k.nodal() {
                 ext[*n as usize] += fk;
             }
             force += k.force;
