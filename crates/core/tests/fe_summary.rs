@@ -1,4 +1,5 @@
-//! `summary.json` of a deformable run (`projectile.fe`), against the
+//! `summary.json` of a deformable run (`projectile.fe`) and its surface
+//! snapshots, against the
 //! closed forms of a plane wave in uniaxial strain: a 1 × 1 × 200-element
 //! bar (5 × 5 × 100 mm) in a frictionless box (side walls forbid lateral
 //! motion) striking its floor. Elastic below the Hugoniot elastic limit
@@ -61,11 +62,9 @@ struct Report {
     von_mises: Vec<f64>,
 }
 
-/// The bar at `v0` onto the floor, run for `duration`.
-fn bar_summary(name: &str, v0: f64, duration: f64) -> Report {
-    let dir = scratch(name);
-    write_bar(&dir);
-    let text = format!(
+/// The scene of the bar at `v0` onto the floor, run for `duration`.
+fn scene_text(v0: f64, duration: f64) -> String {
+    format!(
         r#"[simulation]
 duration = {duration:e}
 dt_safety = 0.9
@@ -112,7 +111,14 @@ axis = [0.0, 0.0, 1.0]
         0.5 * A,
         0.5 * L,
         -v0
-    );
+    )
+}
+
+/// The bar at `v0` onto the floor, run for `duration`.
+fn bar_summary(name: &str, v0: f64, duration: f64) -> Report {
+    let dir = scratch(name);
+    write_bar(&dir);
+    let text = scene_text(v0, duration);
     let scene = Scene::from_toml_str(&text, None).unwrap();
     let mut sim = Simulation::new(&scene, &dir).unwrap();
     let plan = RunPlan::new(&scene, &sim, None);
@@ -225,4 +231,66 @@ fn an_elastic_plastic_impact_reports_the_two_wave_plastic_strain() {
     // Plastic work: ∫ σ_y dε̄p dV over the yielded elements is positive and
     // part of the stress work.
     assert!(f(s, "plastic_j") > 0.0 && f(s, "plastic_j") < f(s, "internal_j"));
+}
+
+#[test]
+fn snapshots_of_a_deformable_run_hold_its_deformed_surface() {
+    // The plastic impact with snapshots at 0, T/2 and T: the last one's
+    // surface holds the nodes' final positions exactly (shortest round-trip
+    // text), the largest plastic strain of the elements under them, and the
+    // surface of the 1 × 1 × 200 column: all 804 nodes, 2 × (2 + 4 · 200)
+    // triangles.
+    let dir = scratch("snapshots");
+    write_bar(&dir);
+    let t = 1.0e-5;
+    let text = scene_text(100.0, t).replace(
+        "[projectile]",
+        &format!(
+            "[output]\nsnapshot_interval = {:e}\n\n[projectile]",
+            0.5 * t
+        ),
+    );
+    let scene = Scene::from_toml_str(&text, None).unwrap();
+    let mut sim = Simulation::new(&scene, &dir).unwrap();
+    let out = dir.join("out");
+    let plan = RunPlan::new(&scene, &sim, Some(out.clone()));
+    let rec = run(&mut sim, &plan, |_| ControlFlow::Continue(())).unwrap();
+    assert_eq!(rec.snapshots, 3);
+    let pvd = std::fs::read_to_string(out.join("snapshots.pvd")).unwrap();
+    assert!(
+        pvd.contains(r#"part="1" file="snapshots/projectile_000002.vtp""#),
+        "{pvd}"
+    );
+    let vtp = std::fs::read_to_string(out.join("snapshots/projectile_000002.vtp")).unwrap();
+    assert!(vtp.contains(r#"NumberOfPoints="804""#) && vtp.contains(r#"NumberOfPolys="1604""#));
+    let array = |name: &str| -> Vec<f64> {
+        let start = vtp.find(&format!(r#"Name="{name}""#)).unwrap();
+        let body = &vtp[start..];
+        let open = body.find('>').unwrap() + 1;
+        let close = body.find("</DataArray>").unwrap();
+        body[open..close]
+            .split_whitespace()
+            .map(|v| v.parse().unwrap())
+            .collect()
+    };
+    let points = array("position");
+    let nodes: Vec<f64> = sim
+        .projectile_nodes()
+        .unwrap()
+        .into_iter()
+        .flatten()
+        .collect();
+    assert!(
+        points == nodes,
+        "the surface points are the final node positions"
+    );
+    let eps = array("plastic_strain");
+    let max = sim
+        .projectile_plastic_strain()
+        .unwrap()
+        .into_iter()
+        .fold(0.0, f64::max);
+    assert_eq!(eps.iter().cloned().fold(0.0, f64::max), max);
+    assert_eq!(array("velocity").len(), 3 * 804);
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -1,5 +1,5 @@
 //! Result files: particle and surface snapshots for ParaView ([`vtk`],
-//! [`surface_mesh`]), time histories as CSV ([`history`]), the state digest
+//! [`surface_mesh`], the deformable projectile's [`fe_surface`]), time histories as CSV ([`history`]), the state digest
 //! that `summary.json` pins ([`digest`]), `summary.json` itself
 //! ([`summary`]), output directories ([`run_dir`]), the run driver that
 //! writes them all ([`runner`]), and the atomic writer every file goes
@@ -7,6 +7,7 @@
 
 pub mod atomic;
 pub mod digest;
+pub mod fe_surface;
 pub mod history;
 pub mod run_dir;
 mod run_state;

@@ -16,8 +16,9 @@
 //! - **Snapshots** (with `snapshot_interval > 0`): at the start, at each
 //!   multiple of the interval, and at the end (the last state, also after an
 //!   abort): `snapshots/particles_NNNNNN.vtp` (part 0) and, with a
-//!   projectile, `snapshots/projectile_NNNNNN.vtp` (part 1, a viewing mesh,
-//!   see [`super::surface_mesh`]), listed in `snapshots.pvd`. The `.pvd`
+//!   projectile, `snapshots/projectile_NNNNNN.vtp` (part 1: a rigid one's
+//!   viewing mesh, see [`super::surface_mesh`]; a deformable one's deformed
+//!   FE surface, see [`super::fe_surface`]), listed in `snapshots.pvd`. The `.pvd`
 //!   and `history.csv` are rewritten after every snapshot, so a killed run
 //!   leaves a consistent series.
 //! - **Summary** (`summary.json`, [`super::summary`]): at the end, after an
@@ -34,6 +35,7 @@
 //! Every file is written atomically. With no output directory nothing is
 //! written and the record is only returned.
 
+use super::fe_surface::fe_surface_vtp;
 use super::run_state::{Records, DRIVER};
 use super::summary::{summary_json, RunEnd, SummaryInput};
 use super::surface_mesh::SurfaceMesh;
@@ -86,6 +88,7 @@ impl RunPlan {
             projectile_mesh: scene
                 .projectile
                 .as_ref()
+                .filter(|p| p.kind != crate::projectile::ProjectileKind::Deformable)
                 .and_then(|p| p.shape().ok())
                 .map(|s| SurfaceMesh::of_shape(&s, 24, 32)),
             callback_every_s: 0.2,
@@ -274,6 +277,12 @@ impl Snapshots {
                 &sub.join(&name),
                 &surface_vtp(&m.placed(x, &q), &m.triangles, &[])?,
             )?;
+            self.series
+                .push(sim.time(), 1, &format!("snapshots/{name}"))?;
+        }
+        if let Some(d) = sim.deformable() {
+            let name = snapshot_name("projectile", self.count);
+            write_text(&sub.join(&name), &fe_surface_vtp(d.body())?)?;
             self.series
                 .push(sim.time(), 1, &format!("snapshots/{name}"))?;
         }
