@@ -44,7 +44,7 @@ def test_bad_input_is_refused(tmp_path):
         soilpen.study(HERTZ, vary={"simulation.dt": []}, out=tmp_path / "a")
     with pytest.raises(ValueError, match="list of numbers"):
         soilpen.study(HERTZ, vary={"simulation.dt": "1e-7"}, out=tmp_path / "a")
-    with pytest.raises(ValueError, match="neither scene, hertz, finest"):
+    with pytest.raises(ValueError, match="neither scene, hertz, bar, finest"):
         soilpen.study(HERTZ, vary={"simulation.dt": [1e-7]}, reference="missing.toml", out=tmp_path / "a")
     assert not (tmp_path / "a").exists()
     mine = tmp_path / "mine"

@@ -85,7 +85,8 @@ def study(
     """Runs ``scene`` over the grid ``vary`` and returns a DataFrame (see the module doc).
 
     ``reference``: ``"scene"`` (its ``[reference]``), ``"hertz"`` (analytic,
-    two-body scenes), ``"finest"`` (the finest variant: errors are estimates,
+    two-body scenes), ``"bar"`` (an elastic FE bar on a rigid wall: contact
+    time 2L/c0 and rebound speed), ``"finest"`` (the finest variant: errors are estimates,
     ``df.attrs["study"]["estimate"]`` is True), or a TOML file with a
     ``[reference]`` table; default: the scene's ``[reference]``, else finest.
     ``out``: the study directory (default ``out/<scene stem>-study``); a

@@ -29,7 +29,7 @@ pub struct StudyArgs {
     /// A scene key and its values: KEY=V1,V2,... (e.g. simulation.dt_safety=0.05,0.1,0.2). Repeat for a grid.
     #[arg(long, value_name = "KEY=V1,V2,...")]
     pub vary: Vec<String>,
-    /// What errors are measured against: scene (its [reference]), hertz (analytic, two-body scenes), finest (the finest variant: an estimate), or a TOML file with a [reference] table. Default: the scene's [reference], else finest.
+    /// What errors are measured against: scene (its [reference]), hertz (analytic, two-body scenes), bar (elastic bar on a rigid wall: 2L/c0, rebound v0), finest (the finest variant: an estimate), or a TOML file with a [reference] table. Default: the scene's [reference], else finest.
     #[arg(long)]
     pub reference: Option<String>,
     /// Study directory (default: out/<scene name>-study).

@@ -3,7 +3,8 @@
 //! contact time, outputs are pinned, jobs do not change results, and bad
 //! input (unknown key, empty list, non-numeric value, value out of range,
 //! missing reference, someone else's directory) is refused with nothing run
-//! and nothing overwritten.
+//! and nothing overwritten; an FE bar against element size converges towards
+//! the plane-wave solution.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -190,9 +191,14 @@ fn bad_input_is_refused_before_anything_runs() {
         (
             "simulation.dt=1e-7",
             "no_such_reference.toml",
-            "neither scene, hertz, finest nor an existing file",
+            "neither scene, hertz, bar, finest nor an existing file",
         ),
         ("simulation.dt=1e-7", "scene", "has no [reference] table"),
+        (
+            "simulation.dt=1e-7",
+            "bar",
+            "--reference bar: needs a [projectile]",
+        ),
     ] {
         let o = study(&[s, "--vary", vary, "--reference", reference, "--out", d]);
         let t = text(&o);
@@ -241,5 +247,37 @@ fn a_time_step_above_the_limit_is_a_refused_variant() {
     let (head, rows) = read_csv(&out.join("study.csv"));
     let err = col(&head, &rows, "error");
     assert!(err[0].is_nan() && err[1] < 1e-4, "{err:?}");
+    std::fs::remove_dir_all(&out).unwrap();
+}
+
+#[test]
+fn elastic_bar_converges_in_element_size_towards_the_plane_wave_solution() {
+    let out = scratch("bar");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases/studies/elastic_bar.toml");
+    let dir = out.join("study");
+    let o = study(&[
+        scene.to_str().unwrap(),
+        "--vary",
+        "projectile.element_size=0.005,0.0025",
+        "--reference",
+        "bar",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let (head, rows) = read_csv(&dir.join("study.csv"));
+    let t = col(&head, &rows, "error_contact_time_s");
+    let v = col(&head, &rows, "error_rebound_speed_m_s");
+    // Measured +2.9 % / +2.0 % (contact time) and -5.0 % / -4.0 % (rebound);
+    // at 1.25 and 0.83 mm they level off at +1.6 % and -3.6 % (docs/studies.md):
+    // the plane-wave reference ignores the lateral inertia of a bar with
+    // L/D = 10 (Pochhammer-Chree dispersion lengthens the contact and leaves
+    // vibration in the bar), so the tolerances are the plateau plus the
+    // front's smear over ~3 elements of the coarser mesh.
+    assert!(t[0] > 0.0 && t[0] < 0.035 && t[1] < t[0], "{t:?}");
+    assert!(
+        v[0] < 0.0 && v[0] > -0.06 && v[1].abs() < v[0].abs(),
+        "{v:?}"
+    );
     std::fs::remove_dir_all(&out).unwrap();
 }

@@ -11,6 +11,7 @@
 //! front and the best setting within a time budget ([`pareto`]), and
 //! [`StudyReport::write`] writes `study.csv` and `study.json` ([`report`]).
 
+pub mod bar;
 pub mod grid;
 pub mod pareto;
 pub mod reference;
@@ -19,6 +20,7 @@ pub mod run;
 pub mod stability;
 pub mod variant;
 
+pub use bar::BarImpact;
 pub use grid::Vary;
 pub use reference::{HertzPair, Measures, Reference};
 pub use report::{prepare_study_dir, StudyReport, STUDY_MARKER};
@@ -90,6 +92,8 @@ pub struct StudyPlan {
     pub reference: Reference,
     /// The two-body pair tracked after every step, where the scene is one.
     pub pair: Option<HertzPair>,
+    /// The bar impact tracked after every step, where the scene is one.
+    pub bar: Option<BarImpact>,
     /// The directory the scene's relative paths start from.
     pub base_dir: PathBuf,
 }
@@ -111,8 +115,13 @@ impl StudyPlan {
         let reference = Reference::resolve(reference, &base.scene)?;
         let pair = match &reference {
             Reference::Hertz(p) => Some(p.clone()),
-            Reference::Scene { .. } => None,
+            Reference::Scene { .. } | Reference::Bar(_) => None,
             Reference::Finest => HertzPair::of_scene(&base.scene).ok(),
+        };
+        let bar = match &reference {
+            Reference::Bar(b) => Some(b.clone()),
+            Reference::Finest => BarImpact::of_scene(&base.scene).ok(),
+            _ => None,
         };
         let base_dir = scene.parent().map(Path::to_path_buf).unwrap_or_default();
         Ok(StudyPlan {
@@ -121,6 +130,7 @@ impl StudyPlan {
             variants,
             reference,
             pair,
+            bar,
             base_dir,
         })
     }
@@ -129,7 +139,11 @@ impl StudyPlan {
     pub fn run_one(&self, i: usize, out: &Path, threads: usize) -> VariantResult {
         let v = &self.variants[i];
         let dir = out.join("variants").join(&v.name);
-        run::run_variant(v, &self.base_dir, &dir, threads, self.pair.as_ref())
+        let track = run::Tracked {
+            pair: self.pair.as_ref(),
+            bar: self.bar.as_ref(),
+        };
+        run::run_variant(v, &self.base_dir, &dir, threads, track)
     }
 
     /// `(jobs, threads per job)` for `jobs` requested on this machine: at

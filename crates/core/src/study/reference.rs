@@ -9,6 +9,9 @@
 //!   `δ_max = (15 m* v² / (16 E* √R*))^(2/5)` and
 //!   `I = ∫₀¹ (1 − x^{5/2})^{−1/2} dx = (2/5) B(2/5, 1/2) = 1.4716375921623523`
 //!   (REFERENCES.md §3), and `max_overlap_m = δ_max`.
+//! - [`Reference::Bar`]: a flat-ended elastic bar striking a rigid plane
+//!   ([`super::bar`]): `contact_time_s = 2 L / c0` and
+//!   `rebound_speed_m_s = v0`.
 //! - [`Reference::Finest`]: the variant with the smallest value of every
 //!   varied key; errors against it are an *estimate* and flagged so.
 //!
@@ -16,6 +19,7 @@
 //! the reference gives (a reference value of 0 is skipped: no relative
 //! error exists).
 
+use super::bar::BarImpact;
 use super::StudyError;
 use crate::materials::{effective_youngs_modulus, Material};
 use crate::scene::{ContactModelKind, ReferenceSpec, Scene, WallSpec};
@@ -40,6 +44,8 @@ pub enum Reference {
     },
     /// The analytic Hertz impact of a two-body verification scene.
     Hertz(HertzPair),
+    /// The plane-wave solution of an elastic bar striking a rigid wall.
+    Bar(BarImpact),
     /// The finest variant (an estimate).
     Finest,
 }
@@ -180,7 +186,7 @@ impl HertzPair {
 }
 
 impl Reference {
-    /// The reference named on the command line: `scene`, `hertz`, `finest`,
+    /// The reference named on the command line: `scene`, `hertz`, `bar`, `finest`,
     /// or a TOML file with a `[reference]` table; `None`: the scene's
     /// `[reference]` if it has one, else the finest variant.
     pub fn resolve(arg: Option<&str>, scene: &Scene) -> Result<Reference, StudyError> {
@@ -192,10 +198,11 @@ impl Reference {
             Some("scene") => match &scene.reference {
                 Some(r) => Self::of_spec(r, "the scene's [reference]"),
                 None => Err(StudyError::Reference(
-                    "--reference scene: the scene has no [reference] table; add one, or use --reference hertz|finest|FILE.toml".into(),
+                    "--reference scene: the scene has no [reference] table; add one, or use --reference hertz|bar|finest|FILE.toml".into(),
                 )),
             },
             Some("hertz") => Ok(Reference::Hertz(HertzPair::of_scene(scene)?)),
+            Some("bar") => Ok(Reference::Bar(BarImpact::of_scene(scene)?)),
             Some("finest") => Ok(Reference::Finest),
             Some(file) => Self::from_file(Path::new(file)),
         }
@@ -204,7 +211,7 @@ impl Reference {
     fn from_file(path: &Path) -> Result<Reference, StudyError> {
         if !path.is_file() {
             return Err(StudyError::Reference(format!(
-                "`{}` is neither scene, hertz, finest nor an existing file (a TOML file with a [reference] table)",
+                "`{}` is neither scene, hertz, bar, finest nor an existing file (a TOML file with a [reference] table)",
                 path.display()
             )));
         }
@@ -258,6 +265,7 @@ impl Reference {
                     ("max_overlap_m".to_string(), d),
                 ]))
             }
+            Reference::Bar(b) => Some(b.exact()),
             Reference::Finest => None,
         }
     }
@@ -269,6 +277,10 @@ impl Reference {
             Reference::Hertz(h) => format!(
                 "analytic Hertz impact (E* = {:.4e} Pa, R* = {:.4e} m, m* = {:.4e} kg, v = {} m/s)",
                 h.e_star, h.r_star, h.m_star, h.speed
+            ),
+            Reference::Bar(b) => format!(
+                "elastic bar on a rigid wall, plane wave (L = {} m, c0 = {:.1} m/s, v0 = {} m/s): 2L/c0, rebound v0",
+                b.length, b.c0, b.speed
             ),
             Reference::Finest => "the finest variant (errors are estimates)".into(),
         }

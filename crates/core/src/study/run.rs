@@ -7,8 +7,10 @@
 //! at the history interval), and for a two-body scene (see
 //! [`HertzPair`]) the first contact's duration `contact_time_s` (ends
 //! interpolated linearly in the overlap) and largest overlap
-//! `max_overlap_m`, tracked after every step.
+//! `max_overlap_m`, tracked after every step; for a bar impact
+//! ([`super::bar`]) `contact_time_s` and `rebound_speed_m_s`.
 
+use super::bar::{BarImpact, BarMonitor};
 use super::reference::{HertzPair, Measures};
 use super::variant::Variant;
 use crate::output::{prepare_output_dir, run as drive, write_atomic, RunError, RunPlan, RunRecord};
@@ -153,16 +155,26 @@ fn costs(record: &RunRecord, r: &mut VariantResult) {
         .unwrap_or_default();
 }
 
+/// What a run tracks after every step (each `None`: not tracked).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Tracked<'a> {
+    /// A two-body Hertz impact.
+    pub pair: Option<&'a HertzPair>,
+    /// A bar striking a wall.
+    pub bar: Option<&'a BarImpact>,
+}
+
 /// Runs `variant` on `threads` threads into `dir` (a run output directory;
 /// its `scene.toml` is the variant's scene). `base_dir` resolves the
-/// scene's relative paths; `pair` turns on the contact monitor.
+/// scene's relative paths; `track` turns on the contact monitors.
 pub fn run_variant(
     variant: &Variant,
     base_dir: &Path,
     dir: &Path,
     threads: usize,
-    pair: Option<&HertzPair>,
+    track: Tracked<'_>,
 ) -> VariantResult {
+    let (pair, bar) = (track.pair, track.bar);
     if let Err(e) = prepare_output_dir(dir) {
         return VariantResult::empty(variant, format!("failed: {e}"));
     }
@@ -179,14 +191,20 @@ pub fn run_variant(
     };
     let mut plan = RunPlan::new(&scene, &sim, Some(dir.to_path_buf()));
     let mut monitor = ContactMonitor::default();
-    if let Some(p) = pair {
+    let mut bar_monitor = BarMonitor::default();
+    if pair.is_some() || bar.is_some() {
         // A callback after every step, so the contact is tracked step by step.
         plan.callback_every_s = 0.0;
+    }
+    if let Some(p) = pair {
         monitor.observe(p, &sim);
     }
     let result = drive(&mut sim, &plan, |s| {
         if let Some(p) = pair {
             monitor.observe(p, s);
+        }
+        if let Some(b) = bar {
+            bar_monitor.observe(b, s);
         }
         ControlFlow::Continue(())
     });
@@ -201,6 +219,7 @@ pub fn run_variant(
     let mut r = VariantResult::empty(variant, status);
     summary_measures(&record, &mut r.measures);
     monitor.measures(&mut r.measures);
+    bar_monitor.measures(&mut r.measures);
     costs(&record, &mut r);
     r
 }
