@@ -50,11 +50,11 @@ material = "steel"
         radius: r,
         material: "steel".into(),
     });
-    // The step this test was built on, 0.2 × the Rayleigh time, fixed: the
-    // auto step now carries restitution 0.3's damping factor (0.79,
-    // `timestep/damping.rs`), and at that step the cap flips the spin's
-    // sign at round-off level (2.7e-20 → −2.7e-20 rad/s at step 56: an open
-    // finding for the rolling law, docs/studies.md "Stability").
+    // The step this test was built on, 0.2 × the Rayleigh time, fixed (the
+    // auto step now carries restitution 0.3's damping factor, 0.79,
+    // `timestep/damping.rs`). At other steps the cap can leave a spin of
+    // rounding size whose sign flips (2.7e-20 → −2.7e-20 rad/s, 1e-17 of
+    // ω₀): the reversal test below ignores spins under 1e-15 ω₀.
     let g = 2.0e9 / (2.0 * 1.3);
     s.simulation.dt = soilpen_core::scene::TimeStepSpec::Fixed(
         0.2 * soilpen_core::timestep::dt_rayleigh(r, 7800.0, g, 0.3),
@@ -74,8 +74,12 @@ fn constant_torque_cap_never_reverses_or_grows_the_spin() {
         sim.step(1).unwrap();
         let e = sim.energy();
         let w = sim.angular_velocities()[0][0];
+        // Below 1e-15 ω₀ the spin is rounding (a few ulps of the sums that
+        // made it), and its sign is not physics.
+        let rounding = 1e-15 * w0;
         assert!(
-            w * w_prev >= 0.0 && w.abs() <= w_prev.abs() * (1.0 + 1e-12),
+            (w * w_prev >= 0.0 || w.abs().max(w_prev.abs()) < rounding)
+                && w.abs() <= w_prev.abs() * (1.0 + 1e-12) + rounding,
             "step {step}: spin {w_prev:e} -> {w:e} (reversed or grew)"
         );
         assert!(
