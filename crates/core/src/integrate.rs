@@ -67,53 +67,10 @@ pub fn kick(s: &mut ParticleStore, g: V3, h: f64, rotation: bool) -> Option<usiz
 
 /// The closing kick of a step for one block, after its forces are complete:
 /// [`kick`] restricted to particles `c·BLOCK ..` (the slices are that block's),
-/// in one pass over the block (bit-identical to [`kick_v`] then [`kick_w`]),
-/// in the AVX2 build where the CPU has it ([`crate::cpu`]).
+/// in one pass over the block (bit-identical to [`kick_v`] then [`kick_w`]).
 #[allow(clippy::too_many_arguments)]
 #[inline]
 pub fn kick_block(
-    v: &mut [V3],
-    w: &mut [V3],
-    f: &[V3],
-    t: &[V3],
-    im: &[f64],
-    ii: &[f64],
-    a: &[bool],
-    g: V3,
-    h: f64,
-    rotation: bool,
-) -> Option<usize> {
-    #[cfg(target_arch = "x86_64")]
-    if crate::cpu::wide() {
-        // SAFETY: `wide()` has checked that this CPU has AVX2.
-        return unsafe { kick_block_avx2(v, w, f, t, im, ii, a, g, h, rotation) };
-    }
-    kick_body(v, w, f, t, im, ii, a, g, h, rotation)
-}
-
-/// [`kick_body`] compiled for AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[allow(clippy::too_many_arguments)]
-fn kick_block_avx2(
-    v: &mut [V3],
-    w: &mut [V3],
-    f: &[V3],
-    t: &[V3],
-    im: &[f64],
-    ii: &[f64],
-    a: &[bool],
-    g: V3,
-    h: f64,
-    rotation: bool,
-) -> Option<usize> {
-    kick_body(v, w, f, t, im, ii, a, g, h, rotation)
-}
-
-/// [`kick_block`]'s loop.
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-fn kick_body(
     v: &mut [V3],
     w: &mut [V3],
     f: &[V3],
@@ -215,31 +172,8 @@ pub fn kick_drift(
     (bad, r.sqrt_distances())
 }
 
-/// [`kick_drift`] for block `c` ([`open_body`]), in the AVX2 build where
-/// the CPU has it ([`crate::cpu`]: the same bits either way).
+/// [`kick_drift`] for block `c` ([`open_body`] for the scene's rotation).
 fn open_block(
-    b: OpenBlock,
-    g: V3,
-    dt: f64,
-    c: usize,
-    rotation: bool,
-) -> (Option<usize>, DriftReport) {
-    #[cfg(target_arch = "x86_64")]
-    if crate::cpu::wide() {
-        // SAFETY: `wide()` has checked that this CPU has AVX2.
-        return unsafe { open_block_avx2(b, g, dt, c, rotation) };
-    }
-    if rotation {
-        open_body::<true>(b, g, dt, c)
-    } else {
-        open_body::<false>(b, g, dt, c)
-    }
-}
-
-/// [`open_block`] compiled for AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn open_block_avx2(
     b: OpenBlock,
     g: V3,
     dt: f64,

@@ -9,7 +9,6 @@
 pub mod bed;
 pub mod checkpoint;
 pub mod contact;
-pub mod cpu;
 pub mod energy;
 pub mod error;
 pub mod guards;

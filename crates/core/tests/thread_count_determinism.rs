@@ -1,13 +1,8 @@
 //! The same scene on 1, 2 and 3 threads gives bit-identical state after many
-//! steps (friction, rolling spring, damping, walls, re-sorting and rebuilds),
-//! and so do the AVX2 and the baseline builds of the hot loops.
+//! steps (friction, rolling spring, damping, walls, re-sorting and rebuilds).
 
 mod common;
 use common::*;
-use std::sync::Mutex;
-
-/// [`soilpen_core::cpu::set_wide`] is process-wide: the tests take turns.
-static SERIAL: Mutex<()> = Mutex::new(());
 
 #[allow(clippy::type_complexity)]
 fn run(
@@ -97,7 +92,6 @@ fn bits(v: &[[f64; 3]]) -> Vec<[u64; 3]> {
 
 #[test]
 fn one_two_and_three_threads_agree_bit_for_bit() {
-    let _turn = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     agree(false);
 }
 
@@ -105,34 +99,7 @@ fn one_two_and_three_threads_agree_bit_for_bit() {
 /// ranges follow the thread count: the result must not.
 #[test]
 fn one_class_fused_path_agrees_bit_for_bit() {
-    let _turn = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     agree(true);
-}
-
-/// The AVX2 build of the kernel and the integrator (where the CPU has it)
-/// against the baseline x86-64 build: the same operations in the same
-/// order, so the same bits, on both the fused and the multi-class paths.
-#[test]
-fn wide_and_baseline_builds_agree_bit_for_bit() {
-    let _turn = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
-    for one_class in [true, false] {
-        soilpen_core::cpu::set_wide(false);
-        let base = run(2, one_class);
-        soilpen_core::cpu::set_wide(true);
-        #[cfg(target_arch = "x86_64")]
-        assert_eq!(
-            soilpen_core::cpu::wide(),
-            std::is_x86_feature_detected!("avx2"),
-            "the AVX2 build runs wherever the CPU has AVX2"
-        );
-        let wide = run(2, one_class);
-        assert!(base.3 > 1, "the run should rebuild (and re-sort) its lists");
-        assert!(bits(&base.0) == bits(&wide.0), "positions differ");
-        assert!(bits(&base.1) == bits(&wide.1), "velocities differ");
-        assert!(bits(&base.2) == bits(&wide.2), "angular velocities differ");
-        assert_eq!(base.3, wide.3);
-        assert_eq!(base.4.map(f64::to_bits), wide.4.map(f64::to_bits));
-    }
 }
 
 fn agree(one_class: bool) {

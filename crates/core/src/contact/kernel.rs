@@ -461,46 +461,9 @@ type BlockArgs<'a, 'b> = (
     (bool, bool),
 );
 
-/// One block's own contacts ([`block_body`]), in the AVX2 build where the
-/// CPU has it ([`crate::cpu`]: the same bits either way).
-fn compute_block<L: NormalLaw, T: TangentialMode, R: RollingMode, const ENERGY: bool>(
-    blk: &mut ContactBlock,
-    out: &mut [V3],
-    args: BlockArgs,
-) {
-    #[cfg(target_arch = "x86_64")]
-    if crate::cpu::wide() {
-        // SAFETY: `wide()` has checked that this CPU has AVX2.
-        return unsafe { compute_block_avx2::<L, T, R, ENERGY>(blk, out, args) };
-    }
-    compute_block_baseline::<L, T, R, ENERGY>(blk, out, args)
-}
-
-/// [`block_body`] compiled for AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn compute_block_avx2<L: NormalLaw, T: TangentialMode, R: RollingMode, const ENERGY: bool>(
-    blk: &mut ContactBlock,
-    out: &mut [V3],
-    args: BlockArgs,
-) {
-    block_body::<L, T, R, ENERGY>(blk, out, args)
-}
-
-/// [`block_body`] for the baseline target.
-#[inline(never)]
-fn compute_block_baseline<L: NormalLaw, T: TangentialMode, R: RollingMode, const ENERGY: bool>(
-    blk: &mut ContactBlock,
-    out: &mut [V3],
-    args: BlockArgs,
-) {
-    block_body::<L, T, R, ENERGY>(blk, out, args)
-}
-
 /// The forces of block `blk`'s own contacts: sums into `force`/`torque`,
 /// partner shares into `out`, histories and stats in the block.
-#[inline(always)]
-fn block_body<L: NormalLaw, T: TangentialMode, R: RollingMode, const ENERGY: bool>(
+fn compute_block<L: NormalLaw, T: TangentialMode, R: RollingMode, const ENERGY: bool>(
     blk: &mut ContactBlock,
     out: &mut [V3],
     (st, params, param_of, force, torque, (write_force, write_torque)): BlockArgs,
