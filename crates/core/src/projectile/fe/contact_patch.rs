@@ -17,8 +17,10 @@
 //! sub-triangles per contact radius). With `a ≤ ℓ₀/8` (`ℓ₀`: the contact
 //! triangle's longest edge), the point split (barycentric weights of `q`):
 //! a patch that small inside one triangle has the same weights. A patch over
-//! more than [`PATCH_NODES`] nodes (`a` above about twice the element size)
-//! also falls back to the point split.
+//! more than [`PATCH_NODES`] nodes (`a` above about three element sizes)
+//! also falls back to the point split (a jump in the load distribution: keep
+//! `a` below that; with 24 nodes the fallback at h = 0.625 mm, a ≈ 1.5 mm
+//! tripped the energy-growth guard).
 //!
 //! **Exactness**: `Σ w_k = 1`, so the nodal forces `−w_k F` sum to `−F`.
 //! Their moment is that of `−F` at the weights' centroid `x̄ = Σ w_k x_k`,
