@@ -111,6 +111,7 @@ impl Simulation {
             Some(spec) if spec.kind == crate::projectile::ProjectileKind::Deformable => {
                 let mut d =
                     DeformableProjectile::new(spec, &scene.materials, &table, &walls, base_dir)?;
+                d.trajectory_mut().set_interval(sim.duration / 2000.0, 0.0);
                 if !particles.is_empty() {
                     let m = material(&spec.material)?;
                     d.couple(&table, m, sim.skin * r_max);
@@ -321,6 +322,7 @@ impl Simulation {
         if let Some(fe) = &mut self.deformable {
             // The nodes' external forces are this step's contacts.
             fe.kick(&g, 0.5 * dt);
+            fe.record(self.time);
             if let Some(t) = fe.coupling().and_then(|c| c.tunnelling()) {
                 self.guards
                     .tunnelling(t.particle as usize, t.displacement, t.radius, at);
@@ -668,11 +670,7 @@ impl Simulation {
     }
     /// Contact force on the projectile of the last step \[N\] (gravity excluded).
     pub fn projectile_force(&self) -> Option<[f64; 3]> {
-        let fe = || {
-            let d = self.deformable.as_ref()?;
-            let particles = d.coupling().map_or(V3::zeros(), |c| c.totals().0);
-            Some((-d.wall_forces().iter().sum::<V3>() - particles).into())
-        };
+        let fe = || Some(self.deformable.as_ref()?.contact_force().into());
         self.projectile
             .as_ref()
             .map(|p| p.state().force.into())
@@ -688,7 +686,11 @@ impl Simulation {
     }
     /// The projectile's trajectory record (t = 0 first), empty without one.
     pub fn projectile_trajectory(&self) -> &[ProjectileSample] {
-        self.projectile.as_ref().map_or(&[], |p| p.samples())
+        match (&self.projectile, &self.deformable) {
+            (Some(p), _) => p.samples(),
+            (None, Some(d)) => d.trajectory().samples(),
+            (None, None) => &[],
+        }
     }
     /// Samples the trajectory every `dt_s` simulated seconds from now on
     /// (0: every step; default duration / 2000).
@@ -701,13 +703,20 @@ impl Simulation {
         if let Some(p) = &mut self.projectile {
             p.set_interval(dt_s, self.time);
         }
+        if let Some(d) = &mut self.deformable {
+            d.trajectory_mut().set_interval(dt_s, self.time);
+        }
         Ok(())
     }
     /// Penetration measures of the trajectory so far against the soil
     /// surface (see [`crate::projectile::measures`]); `None` without a
     /// projectile or when no line of flight exists (it started at rest).
     pub fn penetration_measures(&self, surface: &SurfacePlane) -> Option<PenetrationMeasures> {
-        self.projectile.as_ref()?.measures(surface, self.time)
+        match (&self.projectile, &self.deformable) {
+            (Some(p), _) => p.measures(surface, self.time),
+            (None, Some(d)) => d.measures(surface, self.time),
+            (None, None) => None,
+        }
     }
     /// How the scene's `[bed]` was made (density, profile, settling), if it has one.
     pub fn bed_report(&self) -> Option<&BedReport> {

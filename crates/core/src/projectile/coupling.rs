@@ -43,12 +43,11 @@
 use super::contact::{
     last_spin_of, particle_contact, ParticleKinematics, ProjectileContact, ProjectileKinematics,
 };
-use super::measures::{
-    measure, PenetrationMeasures, ProjectileExtent, SkidCriteria, SurfacePlane, TrajectorySample,
-};
+use super::measures::{measure, PenetrationMeasures, ProjectileExtent, SkidCriteria, SurfacePlane};
 use super::rigid::RigidBody;
 use super::shape::{Geometry, Shape};
 use super::spec::ProjectileSpec;
+use super::trajectory::Trajectory;
 use crate::contact::hertz_mindlin::hertz_impact;
 use crate::contact::rolling::book_last_work;
 use crate::contact::thornton::unloading_contact_time;
@@ -255,7 +254,7 @@ fn make_class(
 
 /// The first multiple of `interval` after `time` (a time within 1e-9
 /// interval of a multiple counts as on it); `time` itself for interval 0.
-fn next_multiple(time: f64, interval: f64) -> f64 {
+pub(crate) fn next_multiple(time: f64, interval: f64) -> f64 {
     if interval > 0.0 {
         ((time / interval + 1e-9).floor() + 1.0) * interval
     } else {
@@ -300,9 +299,7 @@ pub struct ProjectileCoupling {
     diameter: f64,
     /// Smallest active particle radius (displacement guard) \[m\].
     r_min: f64,
-    interval: f64,
-    next_sample: f64,
-    samples: Vec<ProjectileSample>,
+    track: Trajectory,
 }
 
 impl ProjectileCoupling {
@@ -375,9 +372,7 @@ impl ProjectileCoupling {
             initial_orientation: body.orientation,
             diameter,
             r_min,
-            interval: duration / 2000.0,
-            next_sample: 0.0,
-            samples: Vec::new(),
+            track: Trajectory::new(duration / 2000.0),
         };
         s.record(0.0);
         Ok(s)
@@ -632,53 +627,28 @@ impl ProjectileCoupling {
     /// Appends a trajectory sample if `time` has reached the next sampling
     /// time (to within 1e-9 of the interval, against rounding in `step · dt`).
     pub fn record(&mut self, time: f64) {
-        if time < self.next_sample - 1e-9 * self.interval {
-            return;
-        }
         let b = &self.state.body;
-        let f = self.state.force;
-        self.samples.push(ProjectileSample {
-            time,
-            position: b.position.into(),
-            velocity: b.velocity.into(),
-            force: f.into(),
-        });
-        self.next_sample = next_multiple(time, self.interval);
+        self.track
+            .record(time, b.position, b.velocity, self.state.force);
     }
 
     /// Sets the sampling interval of the trajectory \[s\] (0: every step);
     /// the next sample is taken at the next multiple of it after `time`.
     pub fn set_interval(&mut self, interval: f64, time: f64) {
-        self.interval = interval;
-        self.next_sample = next_multiple(time, interval);
+        self.track.set_interval(interval, time);
     }
 
     /// The trajectory record so far.
     pub fn samples(&self) -> &[ProjectileSample] {
-        &self.samples
+        self.track.samples()
     }
 
     /// Penetration measures of the record (with the current state appended
     /// when it is newer) against `surface`; `None` when they cannot be taken
     /// (no line of flight: the projectile started at rest; bad normal).
     pub fn measures(&self, surface: &SurfacePlane, time: f64) -> Option<PenetrationMeasures> {
-        let mut samples: Vec<TrajectorySample> = self
-            .samples
-            .iter()
-            .map(|s| TrajectorySample {
-                time: s.time,
-                position: s.position.into(),
-                velocity: s.velocity.into(),
-            })
-            .collect();
         let b = &self.state.body;
-        if samples.last().is_none_or(|s| s.time < time) {
-            samples.push(TrajectorySample {
-                time,
-                position: b.position,
-                velocity: b.velocity,
-            });
-        }
+        let samples = self.track.with_current(time, b.position, b.velocity);
         let v0 = samples.first()?.velocity;
         let s0 = v0.norm();
         if !(s0.is_finite() && s0 > 0.0) {

@@ -5,13 +5,20 @@
 //! first); it is moved so that its lumped-mass centre lies at `position`
 //! and turned so that `+z` points along `axis` (else the velocity). Nodes
 //! start with the rigid motion `v + ω × (x − c)`.
+//!
+//! Penetration measures ([`super::measures`]) follow the centre of mass, as
+//! for the rigid projectile, with the *deformed* mesh's extent: the lead is
+//! the foremost node along the initial line of flight at t = 0, the reach
+//! the node deepest below the surface now.
 
 use super::fe::body::{ElementInverted, FeBody};
 use super::fe::gmsh;
 use super::fe::mesher::mesh_shape;
 use super::fe::surface_coupling::{particle_share_factor, SurfaceCoupling};
 use super::fe::{fe_walls, FeMaterial, FeWall, Hardening, HourglassControl, HourglassForm};
+use super::measures::{measure, PenetrationMeasures, ProjectileExtent, SkidCriteria, SurfacePlane};
 use super::spec::ProjectileSpec;
+use super::trajectory::Trajectory;
 use crate::contact::V3;
 use crate::materials::MaterialTable;
 use crate::particles::ParticleStore;
@@ -27,6 +34,10 @@ pub struct DeformableProjectile {
     walls: Vec<FeWall>,
     wall_force: Vec<V3>,
     coupling: Option<SurfaceCoupling>,
+    track: Trajectory,
+    /// Foremost node along the initial line of flight, from the centre at t = 0 \[m\].
+    lead: f64,
+    diameter: f64,
 }
 
 fn fe_material(materials: &[MaterialSpec], name: &str) -> Result<FeMaterial, SceneError> {
@@ -97,17 +108,82 @@ impl DeformableProjectile {
             EngineError::Assembly(format!("unknown material \"{}\"", spec.material))
         })?;
         let walls = fe_walls(walls, table, m).map_err(|e| EngineError::Assembly(e.to_string()))?;
-        Ok(Self {
+        let lead = match v.try_normalize(0.0) {
+            Some(d) => body
+                .positions()
+                .iter()
+                .map(|x| (x - p).dot(&d))
+                .fold(f64::NEG_INFINITY, f64::max),
+            None => 0.0,
+        };
+        let mut s = Self {
             wall_force: vec![V3::zeros(); walls.len()],
             body,
             walls,
             coupling: None,
-        })
+            track: Trajectory::new(0.0),
+            lead,
+            diameter: spec.diameter,
+        };
+        s.record(0.0);
+        Ok(s)
     }
 
     /// Couples the surface to the particles (`skin`: their Verlet skin \[m\]).
     pub fn couple(&mut self, table: &MaterialTable, material: usize, skin: f64) {
         self.coupling = Some(SurfaceCoupling::new(table, material, skin));
+    }
+
+    /// Contact force on the body of the last step (walls and particles) \[N\].
+    pub fn contact_force(&self) -> V3 {
+        let particles = self.coupling.as_ref().map_or(V3::zeros(), |c| c.totals().0);
+        -self.wall_force.iter().sum::<V3>() - particles
+    }
+
+    /// Appends a trajectory sample if `time` is due (see [`Trajectory::record`]).
+    pub fn record(&mut self, time: f64) {
+        let (x, v) = (
+            self.body.centre_of_mass(),
+            self.body.centre_of_mass_velocity(),
+        );
+        let f = self.contact_force();
+        self.track.record(time, x, v, f);
+    }
+
+    /// The trajectory record (its clock: [`Trajectory::set_interval`]).
+    pub fn trajectory(&self) -> &Trajectory {
+        &self.track
+    }
+
+    /// The trajectory record, mutable (sampling interval, checkpoint restore).
+    pub fn trajectory_mut(&mut self) -> &mut Trajectory {
+        &mut self.track
+    }
+
+    /// Penetration measures of the record against `surface` (see the module
+    /// doc); `None` when they cannot be taken (it started at rest).
+    pub fn measures(&self, surface: &SurfacePlane, time: f64) -> Option<PenetrationMeasures> {
+        let c = self.body.centre_of_mass();
+        let samples = self
+            .track
+            .with_current(time, c, self.body.centre_of_mass_velocity());
+        let s0 = samples.first()?.velocity.norm();
+        if !(s0.is_finite() && s0 > 0.0) {
+            return None;
+        }
+        let down = -surface.normal / surface.normal.norm();
+        let reach = self
+            .body
+            .positions()
+            .iter()
+            .map(|x| (x - c).dot(&down))
+            .fold(f64::NEG_INFINITY, f64::max);
+        let extent = ProjectileExtent {
+            lead: self.lead,
+            reach,
+        };
+        let criteria = SkidCriteria::for_diameter(self.diameter);
+        measure(&samples, surface, &extent, &criteria).ok()
     }
 
     /// The coupling to the particles, if any.

@@ -25,6 +25,7 @@ pub mod profile;
 pub mod rigid;
 pub mod shape;
 pub mod spec;
+pub mod trajectory;
 
 pub use contact::{particle_contact, ParticleKinematics, ProjectileContact, ProjectileKinematics};
 pub use coupling::{ProjectileCoupling, ProjectileSample, ProjectileState};

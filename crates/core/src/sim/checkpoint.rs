@@ -6,7 +6,8 @@
 //! [`history::SavedHistory`] per law class, in class order) and, with a
 //! rigid projectile, `projectile.rigid`; with a deformable one,
 //! `projectile.deformable` (its [`crate::projectile::fe::FeState`] arrays,
-//! the last wall forces, the peak von Mises stress and its element) and, coupled to particles,
+//! the last wall forces, the peak von Mises stress and its element, then
+//! its trajectory record with the sampling clock) and, coupled to particles,
 //! `projectile.deformable.surface` (the coupling's candidates, histories
 //! and build reference, then the nodes' contact forces). A new projectile kind adds its
 //! own section and a line in [`Simulation::checkpoint_support`].
@@ -81,6 +82,7 @@ impl Simulation {
             e.v3s(d.wall_forces());
             e.f64(s.peak_von_mises.0);
             e.len(s.peak_von_mises.1);
+            d.trajectory().save_state(&mut e);
             f.add(DEFORMABLE, e);
             if let Some(c) = d.coupling() {
                 let mut e = Encoder::new();
@@ -184,6 +186,7 @@ impl Simulation {
                 let energy = d.f64s()?;
                 let wall_force = d.v3s()?;
                 s.peak_von_mises = (d.f64()?, d.u64()? as usize);
+                p.trajectory_mut().restore_state(&mut d)?;
                 d.finish()?;
                 let elements = p.body().mesh().elements.len();
                 if energy.len() != 5

@@ -5,16 +5,8 @@
 //! trajectory record with its sampling clock. The kernels, the shape and
 //! the constants of assembly come from the scene.
 
-use super::{Candidate, ProjectileCoupling, ProjectileSample};
+use super::{Candidate, ProjectileCoupling};
 use crate::checkpoint::{CheckpointError, Checkpointable, Decoder, Encoder};
-
-fn arr(v: [f64; 3], e: &mut Encoder) {
-    v.iter().for_each(|&x| e.f64(x));
-}
-
-fn read_arr(d: &mut Decoder) -> Result<[f64; 3], CheckpointError> {
-    Ok([d.f64()?, d.f64()?, d.f64()?])
-}
 
 impl Checkpointable for ProjectileCoupling {
     fn save_state(&self, e: &mut Encoder) {
@@ -35,15 +27,7 @@ impl Checkpointable for ProjectileCoupling {
         e.v3(&self.predicted.0);
         e.v3(&self.predicted.1);
         e.f64(self.r_min);
-        e.f64(self.interval);
-        e.f64(self.next_sample);
-        e.len(self.samples.len());
-        for p in &self.samples {
-            e.f64(p.time);
-            arr(p.position, e);
-            arr(p.velocity, e);
-            arr(p.force, e);
-        }
+        self.track.save_state(e);
     }
 
     fn restore_state(&mut self, d: &mut Decoder) -> Result<(), CheckpointError> {
@@ -77,20 +61,7 @@ impl Checkpointable for ProjectileCoupling {
                 self.r_min
             )));
         }
-        self.interval = d.f64()?;
-        self.next_sample = d.f64()?;
-        let n = d.len(80)?;
-        self.samples = (0..n)
-            .map(|_| {
-                Ok(ProjectileSample {
-                    time: d.f64()?,
-                    position: read_arr(d)?,
-                    velocity: read_arr(d)?,
-                    force: read_arr(d)?,
-                })
-            })
-            .collect::<Result<_, CheckpointError>>()?;
-        Ok(())
+        self.track.restore_state(d)
     }
 }
 
