@@ -33,6 +33,9 @@ mod checkpoint;
 
 /// How often (in steps) the energy-growth guard evaluates the balance.
 const ENERGY_CHECK_EVERY: u64 = 16;
+/// The hourglass-share warning looks only at an FE body whose internal
+/// energy exceeds this fraction of its kinetic energy (it deforms).
+const HOURGLASS_SHARE_FLOOR: f64 = 1e-6;
 
 /// A running DEM simulation.
 pub struct Simulation {
@@ -286,7 +289,11 @@ impl Simulation {
             fe.drift(&g, dt);
             fe.update_forces(dt, at.step, at.time)?;
             let e = fe.body().energy();
-            if self.step.is_multiple_of(ENERGY_CHECK_EVERY) && e.internal > 0.0 {
+            // The share means something once the body deforms: in free
+            // flight the internal energy is rounding (1e-14 of the kinetic
+            // energy), and so is its hourglass part.
+            let deforms = e.internal > HOURGLASS_SHARE_FLOOR * fe.body().kinetic_energy();
+            if self.step.is_multiple_of(ENERGY_CHECK_EVERY) && e.internal > 0.0 && deforms {
                 self.guards.hourglass_share(e.hourglass / e.internal, at);
             }
         }

@@ -2,7 +2,8 @@
 //! record and measures as a rigid one, with the mesh's own extent. A steel
 //! sphere in free flight through a "surface" plane (no particles, no walls,
 //! no gravity) has a kinematic answer: the foremost point travels
-//! `v t − gap` beyond the plane.
+//! `v t − gap` beyond the plane, and nothing deforms the body, so no FE
+//! guard speaks.
 
 use soilpen_core::scene::Scene;
 use soilpen_core::Simulation;
@@ -37,7 +38,7 @@ normal = [0.0, 0.0, 1.0]
     )
 }
 
-fn measures(kind: &str) -> (f64, f64, f64, usize) {
+fn measures(kind: &str) -> (f64, f64, f64, usize, Vec<String>) {
     let text = scene(kind);
     let text = if kind == "rigid" {
         text.replace("element_size = 0.005\n", "")
@@ -57,6 +58,7 @@ fn measures(kind: &str) -> (f64, f64, f64, usize) {
         m.normal_depth,
         m.max_normal_depth,
         sim.projectile_trajectory().len(),
+        sim.warnings().to_vec(),
     )
 }
 
@@ -66,8 +68,11 @@ fn a_deformable_sphere_is_measured_like_a_rigid_one() {
     // the plane, so it ends 0.065 m beyond it, along the line and below the
     // surface alike.
     let want = 0.1 - (0.05 - 0.015);
-    let (h_r, n_r, max_r, samples_r) = measures("rigid");
-    let (h_d, n_d, max_d, samples_d) = measures("deformable");
+    let (h_r, n_r, max_r, samples_r, _) = measures("rigid");
+    let (h_d, n_d, max_d, samples_d, warnings) = measures("deformable");
+    // Free flight deforms nothing: no hourglass-share warning from the
+    // rounding-size internal energy (it warned at 29 % before the floor).
+    assert!(warnings.is_empty(), "{warnings:?}");
     // Rigid: the exact sphere (to rounding of the time sum).
     assert!(
         (h_r - want).abs() < 1e-9 && (n_r - want).abs() < 1e-9,
