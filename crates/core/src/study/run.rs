@@ -2,7 +2,10 @@
 //! into its own directory, and what it yields: measures, cost, status.
 //!
 //! Measures: `penetration.horizontal_m`, `vertical_m`, `normal_m`,
-//! `max_normal_m` from `summary.json` (as `horizontal_m`, ...), the peak
+//! `max_normal_m` from `summary.json` (as `horizontal_m`, ...; after a
+//! ricochet `horizontal_m` and `normal_m` are the largest depths reached,
+//! the basis of the summary's own `error`, since the final ones describe
+//! the projectile flying back out), the peak
 //! projectile contact force `peak_force_n` over the history rows (sampled
 //! at the history interval), and for a two-body scene (see
 //! [`HertzPair`]) the first contact's duration `contact_time_s` (ends
@@ -117,13 +120,23 @@ impl ContactMonitor {
     }
 }
 
-fn summary_measures(record: &RunRecord, out: &mut Measures) {
-    let p = &record.summary["penetration"];
+/// The depth measures of a summary's `penetration` table (see the module doc).
+fn depth_measures(p: &serde_json::Value, out: &mut Measures) {
+    let ricochet = p["outcome"].as_str() == Some("ricochet");
     for k in ["horizontal_m", "vertical_m", "normal_m", "max_normal_m"] {
-        if let Some(x) = p[k].as_f64() {
+        let from = match k {
+            "horizontal_m" if ricochet => "max_horizontal_m",
+            "normal_m" if ricochet => "max_normal_m",
+            _ => k,
+        };
+        if let Some(x) = p[from].as_f64() {
             out.insert(k.into(), x);
         }
     }
+}
+
+fn summary_measures(record: &RunRecord, out: &mut Measures) {
+    depth_measures(&record.summary["penetration"], out);
     let h = &record.history;
     if let (Some(fx), Some(fy), Some(fz)) = (
         h.column("projectile_fx"),
@@ -222,4 +235,29 @@ pub fn run_variant(
     bar_monitor.measures(&mut r.measures);
     costs(&record, &mut r);
     r
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_ricochet_is_measured_by_its_largest_depths() {
+        let p = serde_json::json!({
+            "outcome": "ricochet", "horizontal_m": -0.01, "max_horizontal_m": 0.013,
+            "normal_m": 0.0, "max_normal_m": 0.0132, "vertical_m": 0.07,
+        });
+        let mut m = Measures::new();
+        depth_measures(&p, &mut m);
+        assert_eq!(m["horizontal_m"], 0.013);
+        assert_eq!(m["normal_m"], 0.0132);
+        assert_eq!(m["vertical_m"], 0.07);
+        let p = serde_json::json!({
+            "outcome": "penetration", "horizontal_m": 0.2, "max_horizontal_m": 0.21,
+            "normal_m": 0.19, "max_normal_m": 0.2, "vertical_m": 0.01,
+        });
+        let mut m = Measures::new();
+        depth_measures(&p, &mut m);
+        assert_eq!((m["horizontal_m"], m["normal_m"]), (0.2, 0.19));
+    }
 }
