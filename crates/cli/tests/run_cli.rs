@@ -52,6 +52,26 @@ history_interval = 5.0e-6
 snapshot_interval = 1.0e-5
 "#;
 
+/// [`SCENE`] without its particles, under gravity, with a `[bed]` denser
+/// than its grains can pour: glass (2800 kg/m³) without friction pours to
+/// ~1590 kg/m³, so 2500 is out of reach.
+fn unreachable_bed() -> String {
+    let head = &SCENE[..SCENE.find("[[particles]]").unwrap()];
+    head.replace("gravity = [0.0, 0.0, 0.0]", "gravity = [0.0, 0.0, -9.81]")
+        + r#"
+[bed]
+min = [0.0, 0.0, 0.0]
+max = [0.012, 0.012, 0.01]
+material = "glass"
+target_density = 2500.0
+
+[bed.radii]
+distribution = "uniform"
+radius_min = 1.0e-3
+radius_max = 1.3e-3
+"#
+}
+
 fn write_scene(dir: &Path, text: &str) -> PathBuf {
     let p = dir.join("two.toml");
     std::fs::write(&p, text).unwrap();
@@ -280,21 +300,7 @@ fn refused_scenes_exit_non_zero_and_leave_earlier_outputs_alone() {
     let o = run(&["run", good.to_str().unwrap(), "--out", o_str, "--quiet"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let before = std::fs::read(out.join("summary.json")).unwrap();
-    // A bed denser than the grains can pour (glass without friction pours to ~1590 kg/m³).
-    let head = &SCENE[..SCENE.find("[[particles]]").unwrap()];
-    let bed = head.replace("gravity = [0.0, 0.0, 0.0]", "gravity = [0.0, 0.0, -9.81]")
-        + r#"
-[bed]
-min = [0.0, 0.0, 0.0]
-max = [0.012, 0.012, 0.01]
-material = "glass"
-target_density = 2500.0
-
-[bed.radii]
-distribution = "uniform"
-radius_min = 1.0e-3
-radius_max = 1.3e-3
-"#;
+    let bed = unreachable_bed();
     // A projectile starting inside a particle.
     let inside = format!(
         "{SCENE}\n[projectile]\nkind = \"rigid\"\nmaterial = \"glass\"\nshape = \"sphere\"\ndiameter = 0.01\nposition = [-0.0101, 0.0, 0.004]\nvelocity = [0.0, 0.0, 0.0]\n"
@@ -312,21 +318,7 @@ radius_max = 1.3e-3
 #[test]
 fn an_unreachable_bed_density_names_the_scene_file_line_key_and_range() {
     let d = scratch("unreachable");
-    let head = &SCENE[..SCENE.find("[[particles]]").unwrap()];
-    // Glass (2800 kg/m³) without friction pours to ~1590 kg/m³: 2500 is out of reach.
-    let text = head.replace("gravity = [0.0, 0.0, 0.0]", "gravity = [0.0, 0.0, -9.81]")
-        + r#"
-[bed]
-min = [0.0, 0.0, 0.0]
-max = [0.012, 0.012, 0.01]
-material = "glass"
-target_density = 2500.0
-
-[bed.radii]
-distribution = "uniform"
-radius_min = 1.0e-3
-radius_max = 1.3e-3
-"#;
+    let text = unreachable_bed();
     let line = 1 + text
         .lines()
         .position(|l| l.starts_with("target_density"))

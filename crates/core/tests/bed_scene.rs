@@ -3,40 +3,21 @@
 //! report is kept, a second assembly reuses the file, and a projectile
 //! starting inside the bed is refused (release: a few seconds).
 
+mod common;
+use common::*;
 use soilpen_core::bed::{self, BedStatus};
 use soilpen_core::scene::Scene;
 use soilpen_core::{EngineError, Simulation};
 use std::path::PathBuf;
 
-const SCENE: &str = r#"[simulation]
-duration = 1.0e-4
-threads = 1
-
-[[materials]]
-name = "sand"
-youngs_modulus = 5.0e7
-poisson_ratio = 0.3
-density = 2650.0
-
-[[materials]]
-name = "steel"
-youngs_modulus = 2.0e11
-poisson_ratio = 0.3
-density = 7800.0
-
-[[interactions]]
-materials = ["sand", "sand"]
-model = "hertz-mindlin"
-restitution = 0.5
-friction = 0.5
-
-[[interactions]]
-materials = ["sand", "steel"]
-model = "hertz-mindlin"
-restitution = 0.5
-friction = 0.3
-
-[bed]
+/// Sand and steel with a generated `[bed]` of sand grains.
+fn scene_text() -> String {
+    simulation(1.0e-4, None, None, 1)
+        + &material("sand", 5.0e7, 0.3, 2650.0)
+        + &material("steel", 2.0e11, 0.3, 7800.0)
+        + &hertz_mindlin("sand", "sand", 0.5, 0.5)
+        + &hertz_mindlin("sand", "steel", 0.5, 0.3)
+        + r#"[bed]
 min = [0.0, 0.0, 0.0]
 max = [0.012, 0.012, 0.01]
 material = "sand"
@@ -48,7 +29,8 @@ seed = 3
 distribution = "uniform"
 radius_min = 1.0e-3
 radius_max = 1.3e-3
-"#;
+"#
+}
 
 fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("soilpen-bedscene-{}-{name}", std::process::id()));
@@ -60,7 +42,7 @@ fn scratch(name: &str) -> PathBuf {
 #[test]
 fn a_bed_becomes_particles_and_walls_and_is_reused() {
     let dir = scratch("reuse");
-    let scene = Scene::from_toml_str(SCENE, None).unwrap();
+    let scene = Scene::from_toml_str(&scene_text(), None).unwrap();
     let Some((
         path,
         BedStatus::NotGenerated {
@@ -112,7 +94,8 @@ fn a_bed_becomes_particles_and_walls_and_is_reused() {
 
     // A projectile inside the bed is refused at assembly.
     let inside = format!(
-        "{SCENE}\n[projectile]\nkind = \"rigid\"\nmaterial = \"steel\"\nshape = \"sphere\"\ndiameter = 0.006\nposition = [0.006, 0.006, 0.004]\nvelocity = [0.0, 0.0, -10.0]\n"
+        "{}\n[projectile]\nkind = \"rigid\"\nmaterial = \"steel\"\nshape = \"sphere\"\ndiameter = 0.006\nposition = [0.006, 0.006, 0.004]\nvelocity = [0.0, 0.0, -10.0]\n",
+        scene_text()
     );
     let s = Scene::from_toml_str(&inside, None).unwrap();
     match Simulation::new(&s, &dir) {

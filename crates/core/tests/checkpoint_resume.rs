@@ -23,48 +23,22 @@ use std::path::{Path, PathBuf};
 
 /// Friction, spring–dashpot rolling, box walls, a spinning ogive-nosed
 /// cylinder falling into 2000 jostling grains.
-const SCENE: &str = r#"
-[simulation]
-duration = 1.0e-3
-dt = 1.0e-6
-threads = 1
-
-[[materials]]
-name = "sand"
-youngs_modulus = 1.0e8
-poisson_ratio = 0.3
-density = 2650.0
-
-[[materials]]
-name = "steel"
-youngs_modulus = 2.0e11
-poisson_ratio = 0.3
-density = 7800.0
-
-[[interactions]]
-materials = ["sand", "sand"]
-model = "hertz-mindlin"
-restitution = 0.5
-friction = 0.5
-rolling_friction = 0.1
-rolling_model = "spring-dashpot"
-
-[[interactions]]
-materials = ["sand", "steel"]
-model = "hertz-mindlin"
-restitution = 0.4
-friction = 0.3
-rolling_friction = 0.05
-rolling_model = "spring-dashpot"
-
-[[walls]]
-type = "box"
-min = [0.0, 0.0, 0.0]
-max = [0.03, 0.03, 0.1]
-open_top = true
-material = "steel"
-
-[projectile]
+fn scene_text() -> String {
+    simulation(1.0e-3, Some(1.0e-6), None, 1)
+        + &material("sand", 1.0e8, 0.3, 2650.0)
+        + &material("steel", 2.0e11, 0.3, 7800.0)
+        + &with_rolling(
+            &hertz_mindlin("sand", "sand", 0.5, 0.5),
+            0.1,
+            Some("spring-dashpot"),
+        )
+        + &with_rolling(
+            &hertz_mindlin("sand", "steel", 0.4, 0.3),
+            0.05,
+            Some("spring-dashpot"),
+        )
+        + &open_box([0.03, 0.03, 0.1], "steel")
+        + r#"[projectile]
 kind = "rigid"
 material = "steel"
 shape = "cylinder"
@@ -80,10 +54,11 @@ angular_velocity = [0.0, 0.0, 500.0]
 history_interval = 5.0e-5
 snapshot_interval = 2.5e-4
 checkpoint_interval = 3.0e-4
-"#;
+"#
+}
 
 fn scene(threads: usize, grains: usize) -> Scene {
-    let mut s = scene_from(SCENE);
+    let mut s = scene_from(&scene_text());
     s.simulation.threads = threads;
     fill_lattice(
         &mut s,

@@ -8,50 +8,27 @@ mod common;
 use common::*;
 use soilpen_core::Simulation;
 
-const COLUMN: &str = r#"
-[simulation]
+/// Sand grains under gravity in a narrow open box of stiff wall material.
+fn column() -> String {
+    r#"[simulation]
 duration = 0.03
 dt = "auto"
 gravity = [0.0, 0.0, -9.81]
 threads = 1
 
-[[materials]]
-name = "sand"
-youngs_modulus = 1.0e8
-poisson_ratio = 0.3
-density = 2650.0
-
-[[materials]]
-name = "wall"
-youngs_modulus = 2.0e11
-poisson_ratio = 0.3
-density = 7850.0
-
-[[interactions]]
-materials = ["sand", "sand"]
-model = "hertz-mindlin"
-restitution = 0.5
-friction = 0.5
-rolling_friction = 0.1
-
-[[interactions]]
-materials = ["sand", "wall"]
-model = "hertz-mindlin"
-restitution = 0.5
-friction = 0.5
-
-[[walls]]
-type = "box"
-min = [0.0, 0.0, 0.0]
-max = [0.014, 0.014, 0.06]
-open_top = true
-material = "wall"
-"#;
+"#
+    .to_string()
+        + &material("sand", 1.0e8, 0.3, 2650.0)
+        + &material("wall", 2.0e11, 0.3, 7850.0)
+        + &with_rolling(&hertz_mindlin("sand", "sand", 0.5, 0.5), 0.1, None)
+        + &hertz_mindlin("sand", "wall", 0.5, 0.5)
+        + &open_box([0.014, 0.014, 0.06], "wall")
+}
 
 /// The column at `dt_safety`, run for 0.03 s (fall and settling): its
 /// warnings, the energy report and the initial energy.
 fn settle(dt_safety: f64) -> (Vec<String>, soilpen_core::EnergyReport, f64) {
-    let mut s = scene_from(COLUMN);
+    let mut s = scene_from(&column());
     s.simulation.dt_safety = dt_safety;
     fill_lattice(
         &mut s,

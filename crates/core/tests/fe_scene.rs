@@ -2,11 +2,16 @@
 //! `fe_plastic.rs` run through `Simulation` (no particles, one wall), its
 //! energy books, and scene errors naming the key and line.
 
+mod common;
+use common::*;
 use soilpen_core::scene::{Scene, SceneError};
 use soilpen_core::Simulation;
 use std::path::Path;
 
-const TAYLOR: &str = r#"[simulation]
+/// The Taylor rod of `fe_plastic.rs` as a deformable projectile over a rigid
+/// plane (no particles).
+fn taylor() -> String {
+    r#"[simulation]
 duration = 1.0e-4
 dt_safety = 0.8
 gravity = [0.0, 0.0, 0.0]
@@ -19,25 +24,12 @@ density = 8930.0
 yield_stress = 4.0e8
 hardening_modulus = 1.0e8
 
-[[materials]]
-name = "anvil"
-youngs_modulus = 1.0e20
-poisson_ratio = 0.3
-density = 7850.0
-
-[[interactions]]
-materials = ["copper", "anvil"]
-model = "hertz-mindlin"
-restitution = 0.9
-friction = 0.0
-
-[[walls]]
-type = "plane"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-material = "anvil"
-
-[projectile]
+"#
+    .to_string()
+        + &material("anvil", 1.0e20, 0.3, 7850.0)
+        + &hertz_mindlin("copper", "anvil", 0.9, 0.0)
+        + &plane_wall([0.0; 3], [0.0, 0.0, 1.0], "anvil")
+        + r#"[projectile]
 kind = "deformable"
 material = "copper"
 shape = "cylinder"
@@ -48,7 +40,8 @@ element_size = 0.00126
 position = [0.0, 0.0, 0.01621]
 velocity = [0.0, 0.0, -227.0]
 axis = [0.0, 0.0, -1.0]
-"#;
+"#
+}
 
 fn err(text: &str) -> SceneError {
     Scene::from_toml_str(text, Some(Path::new("scene.toml"))).expect_err("scene should be refused")
@@ -60,7 +53,7 @@ fn line_of(text: &str, needle: &str) -> usize {
 
 #[test]
 fn a_deformable_rod_runs_against_a_wall_and_its_books_close() {
-    let s = Scene::from_toml_str(TAYLOR, None).unwrap();
+    let s = Scene::from_toml_str(&taylor(), None).unwrap();
     let mut sim = Simulation::new(&s, Path::new(".")).unwrap();
     assert!(
         sim.dt_reason().contains("FE element"),
@@ -97,25 +90,25 @@ fn a_deformable_rod_runs_against_a_wall_and_its_books_close() {
 
 #[test]
 fn deformable_scene_errors_name_the_key_and_line() {
-    let text = TAYLOR.replace("poisson_ratio = 0.35", "poisson_ratio = 0.5");
+    let text = taylor().replace("poisson_ratio = 0.35", "poisson_ratio = 0.5");
     let e = err(&text);
     assert_eq!(e.key(), "materials[0].poisson_ratio");
-    let text = TAYLOR.replace("yield_stress = 4.0e8", "yield_stress = -4.0e8");
+    let text = taylor().replace("yield_stress = 4.0e8", "yield_stress = -4.0e8");
     let e = err(&text);
     assert_eq!(e.key(), "materials[0].yield_stress");
     assert_eq!(
         e.location().unwrap().line,
         Some(line_of(&text, "yield_stress"))
     );
-    let e = err(&TAYLOR.replace("element_size = 0.00126", "element_size = 0.0"));
+    let e = err(&taylor().replace("element_size = 0.00126", "element_size = 0.0"));
     assert_eq!(e.key(), "projectile.element_size");
-    let e = err(&TAYLOR.replace(
+    let e = err(&taylor().replace(
         "element_size = 0.00126",
         "element_size = 0.00126\nhourglass = 3.0",
     ));
     assert_eq!(e.key(), "projectile.hourglass");
     // The wall meets the FE nodes: its law with the projectile is required.
-    let text = TAYLOR.replace(
+    let text = taylor().replace(
         "materials = [\"copper\", \"anvil\"]",
         "materials = [\"anvil\", \"anvil\"]",
     );
@@ -125,7 +118,7 @@ fn deformable_scene_errors_name_the_key_and_line() {
 
 #[test]
 fn a_missing_msh_file_is_an_error_naming_the_key() {
-    let text = TAYLOR.replace("element_size = 0.00126", "mesh = \"no_such_rod.msh\"");
+    let text = taylor().replace("element_size = 0.00126", "mesh = \"no_such_rod.msh\"");
     let s = Scene::from_toml_str(&text, None).unwrap();
     let e = Simulation::new(&s, Path::new(".")).err().expect("refused");
     assert!(
@@ -136,7 +129,7 @@ fn a_missing_msh_file_is_an_error_naming_the_key() {
 
 #[test]
 fn a_checkpoint_of_a_deformable_run_continues_bit_for_bit() {
-    let s = Scene::from_toml_str(TAYLOR, None).unwrap();
+    let s = Scene::from_toml_str(&taylor(), None).unwrap();
     let mut a = Simulation::new(&s, Path::new(".")).unwrap();
     a.step(150).unwrap();
     let f = a.checkpoint().unwrap();

@@ -8,6 +8,8 @@
 //! The run ends before the free end's release wave meets the plastic front,
 //! so every yielded element still holds the loading value.
 
+mod common;
+use common::*;
 use soilpen_core::contact::V3;
 use soilpen_core::output::{run, RunPlan};
 use soilpen_core::projectile::fe::mesher::block;
@@ -78,26 +80,12 @@ density = {RHO}
 yield_stress = {Y:e}
 hardening_modulus = {H:e}
 
-[[materials]]
-name = "anvil"
-youngs_modulus = 1.0e20
-poisson_ratio = 0.3
-density = 7850.0
-
-[[interactions]]
-materials = ["copper", "anvil"]
-model = "hertz-mindlin"
-restitution = 0.9
-friction = 0.0
-
-[[walls]]
-type = "box"
-min = [0.0, 0.0, 0.0]
-max = [{A:e}, {A:e}, 1.0]
-open_top = true
-material = "anvil"
-
-[projectile]
+"#
+    ) + &material("anvil", 1.0e20, 0.3, 7850.0)
+        + &hertz_mindlin("copper", "anvil", 0.9, 0.0)
+        + &open_box([A, A, 1.0], "anvil")
+        + &format!(
+            r#"[projectile]
 kind = "deformable"
 material = "copper"
 mesh = "bar.msh"
@@ -107,11 +95,11 @@ position = [{:e}, {:e}, {:e}]
 velocity = [0.0, 0.0, {:e}]
 axis = [0.0, 0.0, 1.0]
 "#,
-        0.5 * A,
-        0.5 * A,
-        0.5 * L,
-        -v0
-    )
+            0.5 * A,
+            0.5 * A,
+            0.5 * L,
+            -v0
+        )
 }
 
 /// The bar at `v0` onto the floor, run for `duration`.

@@ -17,55 +17,18 @@ use soilpen_core::scene::{Scene, TimeStepSpec};
 use soilpen_core::timestep::dt_rayleigh;
 use soilpen_core::Simulation;
 
-const BED: &str = r#"
-[simulation]
-duration = 1.0
-threads = 2
-
-[[materials]]
-name = "sand"
-youngs_modulus = 1.0e8
-poisson_ratio = 0.3
-density = 2650.0
-
-
-[[materials]]
-name = "wall"
-youngs_modulus = 2.0e11
-poisson_ratio = 0.3
-density = 7850.0
-
-[[interactions]]
-materials = ["sand", "sand"]
-model = "hertz-mindlin"
-restitution = 0.3
-friction = 0.5
-rolling_friction = 0.1
-
-[[interactions]]
-materials = ["sand", "wall"]
-model = "hertz-mindlin"
-restitution = 0.3
-friction = 0.5
-
-[[interactions]]
-materials = ["sand", "steel"]
-model = "hertz-mindlin"
-restitution = 0.2
-
-[[materials]]
-name = "steel"
-youngs_modulus = 2.0e11
-poisson_ratio = 0.3
-density = 7850.0
-
-[[walls]]
-type = "box"
-min = [0.0, 0.0, 0.0]
-max = [0.02, 0.02, 0.06]
-open_top = true
-material = "wall"
-"#;
+/// Sand in an open box of stiff wall material, with a steel ball's material
+/// and its contact with the sand (the ball itself is added by the test).
+fn bed() -> String {
+    simulation(1.0, None, None, 2)
+        + &material("sand", 1.0e8, 0.3, 2650.0)
+        + &material("wall", 2.0e11, 0.3, 7850.0)
+        + &with_rolling(&hertz_mindlin("sand", "sand", 0.3, 0.5), 0.1, None)
+        + &hertz_mindlin("sand", "wall", 0.3, 0.5)
+        + &hertz_mindlin_default_friction("sand", "steel", 0.2)
+        + &material("steel", 2.0e11, 0.3, 7850.0)
+        + &open_box([0.02, 0.02, 0.06], "wall")
+}
 
 /// `safety ×` the Rayleigh time of the scene's sand (r = 1 mm), fixed: the
 /// step this test was built on. The auto step now carries the damping
@@ -86,7 +49,7 @@ fn rayleigh_step(s: &Scene, safety: f64) -> TimeStepSpec {
 /// settled contacts' overlaps, ~1e-3 r, relax under the stiffer law with a
 /// negligible jolt.
 fn settled_bed() -> Scene {
-    let mut s = scene_from(BED);
+    let mut s = scene_from(&bed());
     fill_lattice(
         &mut s,
         "sand",

@@ -18,50 +18,24 @@ fn bits(v: &[[f64; 3]]) -> Vec<[u64; 3]> {
     v.iter().map(|x| x.map(f64::to_bits)).collect()
 }
 
-fn run(threads: usize) -> Run {
-    let mut s = scene_from(
-        r#"
-[simulation]
-duration = 1.0
-dt = 1.0e-6
-threads = 1
-
-[[materials]]
-name = "sand"
-youngs_modulus = 1.0e8
-poisson_ratio = 0.3
-density = 2650.0
-
-[[materials]]
-name = "steel"
-youngs_modulus = 2.0e11
-poisson_ratio = 0.3
-density = 7800.0
-
-[[interactions]]
-materials = ["sand", "sand"]
-model = "hertz-mindlin"
-restitution = 0.5
-friction = 0.5
-rolling_friction = 0.1
-rolling_model = "spring-dashpot"
-
-[[interactions]]
-materials = ["sand", "steel"]
-model = "hertz-mindlin"
-restitution = 0.4
-friction = 0.3
-rolling_friction = 0.05
-rolling_model = "spring-dashpot"
-
-[[walls]]
-type = "box"
-min = [0.0, 0.0, 0.0]
-max = [0.03, 0.03, 0.1]
-open_top = true
-material = "steel"
-
-[projectile]
+/// Friction, spring–dashpot rolling, box walls and a spinning ogive-nosed
+/// cylinder (the grains are added by [`run`]).
+fn scene_text() -> String {
+    simulation(1.0, Some(1.0e-6), None, 1)
+        + &material("sand", 1.0e8, 0.3, 2650.0)
+        + &material("steel", 2.0e11, 0.3, 7800.0)
+        + &with_rolling(
+            &hertz_mindlin("sand", "sand", 0.5, 0.5),
+            0.1,
+            Some("spring-dashpot"),
+        )
+        + &with_rolling(
+            &hertz_mindlin("sand", "steel", 0.4, 0.3),
+            0.05,
+            Some("spring-dashpot"),
+        )
+        + &open_box([0.03, 0.03, 0.1], "steel")
+        + r#"[projectile]
 material = "steel"
 shape = "cylinder"
 diameter = 0.01
@@ -71,8 +45,11 @@ crh = 2.0
 position = [0.0151, 0.0148, 0.037]
 velocity = [0.3, 0.2, -10.0]
 angular_velocity = [0.0, 0.0, 500.0]
-"#,
-    );
+"#
+}
+
+fn run(threads: usize) -> Run {
+    let mut s = scene_from(&scene_text());
     s.simulation.threads = threads;
     fill_lattice(
         &mut s,

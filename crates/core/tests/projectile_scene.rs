@@ -2,36 +2,24 @@
 //! starting inside the bed, a missing law, an unknown material, a bad value),
 //! the same refusal for particles from a file, and nothing built without one.
 
+mod common;
+use common::*;
 use soilpen_core::scene::{Scene, SceneError};
 use soilpen_core::{EngineError, Simulation};
 use std::path::Path;
 
-const GOOD: &str = r#"[simulation]
+/// One sand grain and a steel sphere above it, with both laws.
+fn good() -> String {
+    r#"[simulation]
 duration = 1.0e-3
 
-[[materials]]
-name = "sand"
-youngs_modulus = 1.0e8
-poisson_ratio = 0.3
-density = 2650.0
-
-[[materials]]
-name = "steel"
-youngs_modulus = 2.0e11
-poisson_ratio = 0.3
-density = 7850.0
-
-[[interactions]]
-materials = ["sand", "sand"]
-model = "hertz-mindlin"
-restitution = 0.5
-
-[[interactions]]
-materials = ["sand", "steel"]
-model = "hertz-mindlin"
-restitution = 0.5
-
-[[particles]]
+"#
+    .to_string()
+        + &material("sand", 1.0e8, 0.3, 2650.0)
+        + &material("steel", 2.0e11, 0.3, 7850.0)
+        + &hertz_mindlin_default_friction("sand", "sand", 0.5)
+        + &hertz_mindlin_default_friction("sand", "steel", 0.5)
+        + r#"[[particles]]
 position = [0.0, 0.0, 0.0]
 radius = 0.001
 material = "sand"
@@ -43,7 +31,8 @@ shape = "sphere"
 diameter = 0.03
 position = [0.0, 0.0, 0.02]
 velocity = [0.0, 0.0, -10.0]
-"#;
+"#
+}
 
 fn err(text: &str) -> SceneError {
     Scene::from_toml_str(text, Some(Path::new("scene.toml"))).expect_err("scene should be refused")
@@ -55,7 +44,7 @@ fn line_of(text: &str, needle: &str) -> usize {
 
 #[test]
 fn a_good_projectile_scene_loads_and_runs() {
-    let s = Scene::from_toml_str(GOOD, None).unwrap();
+    let s = Scene::from_toml_str(&good(), None).unwrap();
     let mut sim = Simulation::new(&s, Path::new(".")).unwrap();
     assert_eq!(sim.projectile_position(), Some([0.0, 0.0, 0.02]));
     assert_eq!(sim.projectile_velocity(), Some([0.0, 0.0, -10.0]));
@@ -71,7 +60,8 @@ fn a_good_projectile_scene_loads_and_runs() {
 
 #[test]
 fn without_a_projectile_nothing_is_built() {
-    let text = &GOOD[..GOOD.find("[projectile]").unwrap()];
+    let good = good();
+    let text = &good[..good.find("[projectile]").unwrap()];
     let s = Scene::from_toml_str(text, None).unwrap();
     let mut sim = Simulation::new(&s, Path::new(".")).unwrap();
     sim.step(5).unwrap();
@@ -90,7 +80,7 @@ fn without_a_projectile_nothing_is_built() {
 
 #[test]
 fn a_projectile_starting_inside_the_bed_is_refused_with_its_line() {
-    let text = GOOD.replace(
+    let text = good().replace(
         "position = [0.0, 0.0, 0.02]",
         "position = [0.0, 0.0, 0.0155]",
     );
@@ -120,7 +110,7 @@ fn particles_from_a_file_are_checked_at_assembly() {
     .unwrap();
     let text = format!(
         "{}\n[[particle_files]]\npath = \"grains.csv\"\nmaterial = \"sand\"\n",
-        GOOD.replace(
+        good().replace(
             "position = [0.0, 0.0, 0.02]",
             "position = [0.0, 0.0, 0.0205]"
         )
@@ -139,7 +129,7 @@ fn particles_from_a_file_are_checked_at_assembly() {
 
 #[test]
 fn a_missing_projectile_law_names_the_pair() {
-    let text = GOOD.replace(
+    let text = good().replace(
         "[[interactions]]\nmaterials = [\"sand\", \"steel\"]\nmodel = \"hertz-mindlin\"\nrestitution = 0.5\n",
         "",
     );
@@ -151,9 +141,9 @@ fn a_missing_projectile_law_names_the_pair() {
 
 #[test]
 fn unknown_material_and_bad_values_name_their_keys() {
-    let e = err(&GOOD.replace("material = \"steel\"", "material = \"lead\""));
+    let e = err(&good().replace("material = \"steel\"", "material = \"lead\""));
     assert_eq!(e.key(), "projectile.material");
-    let text = GOOD.replace("diameter = 0.03", "diameter = -0.03");
+    let text = good().replace("diameter = 0.03", "diameter = -0.03");
     let e = err(&text);
     assert_eq!(e.key(), "projectile.diameter");
     assert_eq!(
@@ -161,8 +151,8 @@ fn unknown_material_and_bad_values_name_their_keys() {
         Some(line_of(&text, "diameter = -0.03"))
     );
     // A deformable projectile needs a mesh or an element size.
-    let e = err(&GOOD.replace("kind = \"rigid\"", "kind = \"deformable\""));
+    let e = err(&good().replace("kind = \"rigid\"", "kind = \"deformable\""));
     assert_eq!(e.key(), "projectile.element_size");
-    let e = err(&GOOD.replace("shape = \"sphere\"", "shape = \"cube\""));
+    let e = err(&good().replace("shape = \"sphere\"", "shape = \"cube\""));
     assert!(e.key().starts_with("projectile"), "{}", e.key());
 }

@@ -10,45 +10,16 @@ use soilpen_core::output::{run, RunEnd, RunPlan};
 use soilpen_core::Simulation;
 use std::ops::ControlFlow;
 
-const SCENE: &str = r#"
-[simulation]
-duration = 1.5e-3
-dt = 2.0e-7
-gravity = [0.0, 0.0, 0.0]
-threads = 1
-
-[[materials]]
-name = "grain"
-youngs_modulus = 2.0e11
-poisson_ratio = 0.3
-density = 2650.0
-
-[[materials]]
-name = "steel"
-youngs_modulus = 2.0e11
-poisson_ratio = 0.3
-density = 7800.0
-
-[[interactions]]
-materials = ["grain", "grain"]
-model = "hertz-mindlin"
-restitution = 1.0
-friction = 0.0
-
-[[interactions]]
-materials = ["grain", "steel"]
-model = "hertz-mindlin"
-restitution = 1.0
-friction = 0.0
-
-[[walls]]
-type = "box"
-min = [0.0, 0.0, 0.0]
-max = [0.03, 0.03, 0.05]
-open_top = true
-material = "steel"
-
-[projectile]
+/// Stiff, elastic, frictionless grains in an open steel box, a steel ball
+/// above them, no gravity.
+fn scene_text() -> String {
+    simulation(1.5e-3, Some(2.0e-7), Some([0.0; 3]), 1)
+        + &material("grain", 2.0e11, 0.3, 2650.0)
+        + &material("steel", 2.0e11, 0.3, 7800.0)
+        + &hertz_mindlin("grain", "grain", 1.0, 0.0)
+        + &hertz_mindlin("grain", "steel", 1.0, 0.0)
+        + &open_box([0.03, 0.03, 0.05], "steel")
+        + r#"[projectile]
 kind = "rigid"
 material = "steel"
 shape = "sphere"
@@ -67,11 +38,12 @@ normal = [0.0, 0.0, 1.0]
 horizontal_m = 0.002
 normal_m = 0.002
 source = "made up for the test"
-"#;
+"#
+}
 
 #[test]
 fn a_ricochet_compares_the_largest_depth_with_the_reference_and_says_so() {
-    let mut s = scene_from(SCENE);
+    let mut s = scene_from(&scene_text());
     fill_lattice(
         &mut s,
         "grain",

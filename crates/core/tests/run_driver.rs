@@ -10,44 +10,15 @@ use soilpen_core::Simulation;
 use std::ops::ControlFlow;
 use std::path::PathBuf;
 
-const SCENE: &str = r#"
-[simulation]
-duration = 1.0e-3
-dt = 2.0e-7
-threads = 1
-
-[[materials]]
-name = "sand"
-youngs_modulus = 5.0e8
-poisson_ratio = 0.3
-density = 2650.0
-
-[[materials]]
-name = "steel"
-youngs_modulus = 2.0e11
-poisson_ratio = 0.3
-density = 7800.0
-
-[[interactions]]
-materials = ["sand", "sand"]
-model = "hertz-mindlin"
-restitution = 0.5
-friction = 0.5
-
-[[interactions]]
-materials = ["sand", "steel"]
-model = "hertz-mindlin"
-restitution = 0.5
-friction = 0.3
-
-[[walls]]
-type = "box"
-min = [0.0, 0.0, 0.0]
-max = [0.03, 0.03, 0.05]
-open_top = true
-material = "steel"
-
-[projectile]
+/// Sand grains in an open steel box, a steel sphere above them.
+fn scene_text() -> String {
+    simulation(1.0e-3, Some(2.0e-7), None, 1)
+        + &material("sand", 5.0e8, 0.3, 2650.0)
+        + &material("steel", 2.0e11, 0.3, 7800.0)
+        + &hertz_mindlin("sand", "sand", 0.5, 0.5)
+        + &hertz_mindlin("sand", "steel", 0.5, 0.3)
+        + &open_box([0.03, 0.03, 0.05], "steel")
+        + r#"[projectile]
 kind = "rigid"
 material = "steel"
 shape = "sphere"
@@ -68,11 +39,12 @@ horizontal_m = 0.01
 vertical_m = 0.0
 skidding = false
 source = "made up for the test"
-"#;
+"#
+}
 
 /// About 150 grains of 2 mm in a 30 mm box, a 10 mm steel sphere above them.
 fn scene(threads: usize) -> Scene {
-    let mut s = scene_from(SCENE);
+    let mut s = scene_from(&scene_text());
     s.simulation.threads = threads;
     fill_lattice(
         &mut s,

@@ -1,25 +1,21 @@
 //! Scene errors in `[bed]`, `[output]`, `[reference]` and `[surface]`:
 //! each names the key and points at its line and column.
 
+mod common;
+use common::*;
 use soilpen_core::scene::{Scene, SceneError};
 use std::path::Path;
 
-const GOOD: &str = r#"[simulation]
+/// A sand `[bed]` with every optional section filled in.
+fn good() -> String {
+    r#"[simulation]
 duration = 1.0e-3
 
-[[materials]]
-name = "sand"
-youngs_modulus = 5.0e7
-poisson_ratio = 0.3
-density = 2650.0
-
-[[interactions]]
-materials = ["sand", "sand"]
-model = "hertz-mindlin"
-restitution = 0.5
-friction = 0.5
-
-[bed]
+"#
+    .to_string()
+        + &material("sand", 5.0e7, 0.3, 2650.0)
+        + &hertz_mindlin("sand", "sand", 0.5, 0.5)
+        + r#"[bed]
 min = [0.0, 0.0, 0.0]
 max = [0.012, 0.012, 0.01]
 material = "sand"
@@ -45,7 +41,8 @@ source = "a test"
 [surface]
 point = [0.0, 0.0, 0.01]
 normal = [0.0, 0.0, 1.0]
-"#;
+"#
+}
 
 fn err(text: &str) -> SceneError {
     Scene::from_toml_str(text, Some(Path::new("scene.toml"))).expect_err("scene should be refused")
@@ -59,14 +56,15 @@ fn line_of(text: &str, needle: &str) -> usize {
 
 #[test]
 fn the_good_scene_loads_with_every_section() {
-    let s = Scene::from_toml_str(GOOD, None).unwrap();
+    let s = Scene::from_toml_str(&good(), None).unwrap();
     assert_eq!(s.bed.as_ref().unwrap().target_density, 1350.0);
     assert_eq!(s.output.history_interval, Some(1e-5));
     assert_eq!(s.output.snapshots(), Some(1e-4));
     assert_eq!(s.reference.as_ref().unwrap().skidding, Some(false));
     assert_eq!(s.surface.as_ref().unwrap().normal, [0.0, 0.0, 1.0]);
     // Absent sections: defaults.
-    let bare = GOOD.split("[bed]").next().unwrap();
+    let good = good();
+    let bare = good.split("[bed]").next().unwrap();
     let s = Scene::from_toml_str(bare, None).unwrap();
     assert!(s.bed.is_none() && s.reference.is_none() && s.surface.is_none());
     assert_eq!(s.output.history_interval_or_default(1e-3), 1e-6);
@@ -132,7 +130,7 @@ fn bad_values_name_key_line_and_column() {
         ),
     ];
     for (from, to, key, hint) in cases {
-        let text = GOOD.replacen(from, to, 1);
+        let text = good().replacen(from, to, 1);
         let e = err(&text);
         let msg = e.to_string();
         assert_eq!(e.key(), key, "{msg}");
@@ -152,7 +150,7 @@ fn unknown_keys_in_the_new_sections_are_refused_with_their_line() {
         ("[reference]\n", "depth = 1.0\n"),
         ("[surface]\n", "height = 1.0\n"),
     ] {
-        let text = GOOD.replacen(after, &format!("{after}{bad}"), 1);
+        let text = good().replacen(after, &format!("{after}{bad}"), 1);
         let msg = err(&text).to_string();
         assert!(msg.contains("unknown field"), "{msg}");
         assert!(
@@ -164,11 +162,12 @@ fn unknown_keys_in_the_new_sections_are_refused_with_their_line() {
 
 #[test]
 fn a_bed_material_without_a_law_for_its_walls_is_refused() {
-    let text = GOOD.replacen(
+    let text = good().replacen(
         "material = \"sand\"\ntarget",
         "material = \"sand\"\nwall_material = \"steel\"\ntarget",
         1,
-    ) + "\n[[materials]]\nname = \"steel\"\nyoungs_modulus = 2.0e11\npoisson_ratio = 0.3\ndensity = 7800.0\n";
+    ) + "\n"
+        + &material("steel", 2.0e11, 0.3, 7800.0);
     let e = err(&text);
     assert_eq!(e.key(), "bed.wall_material", "{e}");
     assert!(e.to_string().contains("[\"sand\", \"steel\"]"), "{e}");

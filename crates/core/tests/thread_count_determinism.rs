@@ -4,50 +4,26 @@
 mod common;
 use common::*;
 
+/// Sand with spring–dashpot rolling in an open steel box (no projectile).
+fn scene_text() -> String {
+    simulation(1.0, Some(2.0e-6), None, 1)
+        + &material("sand", 1.0e8, 0.3, 2650.0)
+        + &material("steel", 2.0e11, 0.3, 7800.0)
+        + &with_rolling(
+            &hertz_mindlin("sand", "sand", 0.5, 0.5),
+            0.1,
+            Some("spring-dashpot"),
+        )
+        + &hertz_mindlin("sand", "steel", 0.4, 0.3)
+        + &open_box([0.03, 0.03, 0.1], "steel")
+}
+
 #[allow(clippy::type_complexity)]
 fn run(
     threads: usize,
     one_class: bool,
 ) -> (Vec<[f64; 3]>, Vec<[f64; 3]>, Vec<[f64; 3]>, u64, [f64; 4]) {
-    let text = r#"
-[simulation]
-duration = 1.0
-dt = 2.0e-6
-threads = 1
-
-[[materials]]
-name = "sand"
-youngs_modulus = 1.0e8
-poisson_ratio = 0.3
-density = 2650.0
-
-[[materials]]
-name = "steel"
-youngs_modulus = 2.0e11
-poisson_ratio = 0.3
-density = 7800.0
-
-[[interactions]]
-materials = ["sand", "sand"]
-model = "hertz-mindlin"
-restitution = 0.5
-friction = 0.5
-rolling_friction = 0.1
-rolling_model = "spring-dashpot"
-
-[[interactions]]
-materials = ["sand", "steel"]
-model = "hertz-mindlin"
-restitution = 0.4
-friction = 0.3
-
-[[walls]]
-type = "box"
-min = [0.0, 0.0, 0.0]
-max = [0.03, 0.03, 0.1]
-open_top = true
-material = "steel"
-"#;
+    let text = scene_text();
     // One class (sand walls, no sand–steel pair): the fused compute/gather path.
     let text = if one_class {
         let cut = text.find("[[interactions]]\nmaterials = [\"sand\", \"steel\"]");

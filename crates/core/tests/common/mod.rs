@@ -1,5 +1,11 @@
-//! Helpers shared by the verification tests: scene loading and impact histories.
+//! Helpers shared by the verification tests: scene loading, repeated scene
+//! TOML fragments and impact histories.
 #![allow(dead_code)]
+
+mod scene_text;
+// Not every test target builds its scene from these fragments.
+#[allow(unused_imports)]
+pub use scene_text::*;
 
 use soilpen_core::scene::Scene;
 use soilpen_core::Simulation;

@@ -1,0 +1,74 @@
+//! TOML fragments that many test scenes repeat: `[simulation]`, material,
+//! interaction and wall blocks. Each returns its block followed by a blank
+//! line, so blocks concatenate into a scene; numbers are written with `{:?}`
+//! (shortest text that reads back as the same `f64`, always a TOML float).
+
+/// The `[simulation]` block: `duration`, an optional fixed `dt`, an optional
+/// `gravity` vector and the thread count.
+pub fn simulation(
+    duration: f64,
+    dt: Option<f64>,
+    gravity: Option<[f64; 3]>,
+    threads: usize,
+) -> String {
+    let mut s = format!("[simulation]\nduration = {duration:?}\n");
+    if let Some(dt) = dt {
+        s.push_str(&format!("dt = {dt:?}\n"));
+    }
+    if let Some(g) = gravity {
+        s.push_str(&format!("gravity = {g:?}\n"));
+    }
+    s + &format!("threads = {threads}\n\n")
+}
+
+/// An elastic `[[materials]]` block.
+pub fn material(name: &str, youngs_modulus: f64, poisson_ratio: f64, density: f64) -> String {
+    format!(
+        "[[materials]]\nname = \"{name}\"\nyoungs_modulus = {youngs_modulus:?}\n\
+         poisson_ratio = {poisson_ratio:?}\ndensity = {density:?}\n\n"
+    )
+}
+
+/// A `hertz-mindlin` `[[interactions]]` block between `a` and `b` with a
+/// sliding friction coefficient.
+pub fn hertz_mindlin(a: &str, b: &str, restitution: f64, friction: f64) -> String {
+    let block = hertz_mindlin_default_friction(a, b, restitution);
+    let head = block.trim_end_matches('\n');
+    format!("{head}\nfriction = {friction:?}\n\n")
+}
+
+/// A `hertz-mindlin` `[[interactions]]` block that leaves friction at its
+/// default.
+pub fn hertz_mindlin_default_friction(a: &str, b: &str, restitution: f64) -> String {
+    format!(
+        "[[interactions]]\nmaterials = [\"{a}\", \"{b}\"]\nmodel = \"hertz-mindlin\"\n\
+         restitution = {restitution:?}\n\n"
+    )
+}
+
+/// `interaction` (a block from [`hertz_mindlin`]) with a rolling friction
+/// coefficient and, if given, a rolling model added.
+pub fn with_rolling(interaction: &str, rolling_friction: f64, model: Option<&str>) -> String {
+    let mut s = interaction.trim_end_matches('\n').to_string();
+    s.push_str(&format!("\nrolling_friction = {rolling_friction:?}\n"));
+    if let Some(m) = model {
+        s.push_str(&format!("rolling_model = \"{m}\"\n"));
+    }
+    s + "\n"
+}
+
+/// An open-topped box wall from the origin to `max`.
+pub fn open_box(max: [f64; 3], material: &str) -> String {
+    format!(
+        "[[walls]]\ntype = \"box\"\nmin = [0.0, 0.0, 0.0]\nmax = {max:?}\nopen_top = true\n\
+         material = \"{material}\"\n\n"
+    )
+}
+
+/// A plane wall through `point` with outward `normal`.
+pub fn plane_wall(point: [f64; 3], normal: [f64; 3], material: &str) -> String {
+    format!(
+        "[[walls]]\ntype = \"plane\"\npoint = {point:?}\nnormal = {normal:?}\n\
+         material = \"{material}\"\n\n"
+    )
+}
