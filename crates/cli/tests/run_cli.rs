@@ -57,19 +57,26 @@ snapshot_interval = 1.0e-5
 /// ~1590 kg/m³, so 2500 is out of reach.
 fn unreachable_bed() -> String {
     let head = &SCENE[..SCENE.find("[[particles]]").unwrap()];
-    head.replace("gravity = [0.0, 0.0, 0.0]", "gravity = [0.0, 0.0, -9.81]")
-        + r#"
+    head.replace("gravity = [0.0, 0.0, 0.0]", "gravity = [0.0, 0.0, -9.81]") + &glass_bed(2500.0)
+}
+
+/// A `[bed]` of glass grains (radii 1 to 1.3 mm, uniform) filling
+/// 12 × 12 × 10 mm to `target_density` (kg/m³).
+fn glass_bed(target_density: f64) -> String {
+    format!(
+        r#"
 [bed]
 min = [0.0, 0.0, 0.0]
 max = [0.012, 0.012, 0.01]
 material = "glass"
-target_density = 2500.0
+target_density = {target_density:?}
 
 [bed.radii]
 distribution = "uniform"
 radius_min = 1.0e-3
 radius_max = 1.3e-3
 "#
+    )
 }
 
 fn write_scene(dir: &Path, text: &str) -> PathBuf {
@@ -264,18 +271,7 @@ fn resume_ends_as_the_uninterrupted_run_and_refuses_what_it_cannot_use() {
 #[test]
 fn check_reports_a_bed_not_generated_yet_without_generating_it() {
     let d = scratch("bed");
-    let bed = r#"
-[bed]
-min = [0.0, 0.0, 0.0]
-max = [0.012, 0.012, 0.01]
-material = "glass"
-target_density = 1500.0
-
-[bed.radii]
-distribution = "uniform"
-radius_min = 1.0e-3
-radius_max = 1.3e-3
-"#;
+    let bed = glass_bed(1500.0);
     let scene = write_scene(&d, &format!("{SCENE}{bed}"));
     let o = run(&["check", scene.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));

@@ -22,19 +22,7 @@ fn bits(v: &[[f64; 3]]) -> Vec<[u64; 3]> {
 /// cylinder (the grains are added by [`run`]).
 fn scene_text() -> String {
     simulation(1.0, Some(1.0e-6), None, 1)
-        + &material("sand", 1.0e8, 0.3, 2650.0)
-        + &material("steel", 2.0e11, 0.3, 7800.0)
-        + &with_rolling(
-            &hertz_mindlin("sand", "sand", 0.5, 0.5),
-            0.1,
-            Some("spring-dashpot"),
-        )
-        + &with_rolling(
-            &hertz_mindlin("sand", "steel", 0.4, 0.3),
-            0.05,
-            Some("spring-dashpot"),
-        )
-        + &open_box([0.03, 0.03, 0.1], "steel")
+        + &rolling_sand_in_steel_box(Some(0.05))
         + r#"[projectile]
 material = "steel"
 shape = "cylinder"

@@ -19,20 +19,10 @@ fn scene_text() -> String {
         + &hertz_mindlin("grain", "grain", 1.0, 0.0)
         + &hertz_mindlin("grain", "steel", 1.0, 0.0)
         + &open_box([0.03, 0.03, 0.05], "steel")
-        + r#"[projectile]
-kind = "rigid"
-material = "steel"
-shape = "sphere"
-diameter = 0.01
-position = [0.014, 0.014, 0.02]
-velocity = [0.0, 0.0, -10.0]
-
-[output]
+        + &rigid_sphere("steel", 0.01, [0.014, 0.014, 0.02], [0.0, 0.0, -10.0])
+        + &surface([0.0, 0.0, 0.012], [0.0, 0.0, 1.0])
+        + r#"[output]
 history_interval = 1.0e-4
-
-[surface]
-point = [0.0, 0.0, 0.012]
-normal = [0.0, 0.0, 1.0]
 
 [reference]
 horizontal_m = 0.002

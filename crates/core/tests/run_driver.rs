@@ -18,21 +18,11 @@ fn scene_text() -> String {
         + &hertz_mindlin("sand", "sand", 0.5, 0.5)
         + &hertz_mindlin("sand", "steel", 0.5, 0.3)
         + &open_box([0.03, 0.03, 0.05], "steel")
-        + r#"[projectile]
-kind = "rigid"
-material = "steel"
-shape = "sphere"
-diameter = 0.01
-position = [0.015, 0.015, 0.02]
-velocity = [0.0, 0.0, -10.0]
-
-[output]
+        + &rigid_sphere("steel", 0.01, [0.015, 0.015, 0.02], [0.0, 0.0, -10.0])
+        + &surface([0.0, 0.0, 0.0126], [0.0, 0.0, 1.0])
+        + r#"[output]
 history_interval = 1.0e-4
 snapshot_interval = 2.5e-4
-
-[surface]
-point = [0.0, 0.0, 0.0126]
-normal = [0.0, 0.0, 1.0]
 
 [reference]
 horizontal_m = 0.01

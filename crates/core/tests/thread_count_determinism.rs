@@ -6,16 +6,7 @@ use common::*;
 
 /// Sand with spring–dashpot rolling in an open steel box (no projectile).
 fn scene_text() -> String {
-    simulation(1.0, Some(2.0e-6), None, 1)
-        + &material("sand", 1.0e8, 0.3, 2650.0)
-        + &material("steel", 2.0e11, 0.3, 7800.0)
-        + &with_rolling(
-            &hertz_mindlin("sand", "sand", 0.5, 0.5),
-            0.1,
-            Some("spring-dashpot"),
-        )
-        + &hertz_mindlin("sand", "steel", 0.4, 0.3)
-        + &open_box([0.03, 0.03, 0.1], "steel")
+    simulation(1.0, Some(2.0e-6), None, 1) + &rolling_sand_in_steel_box(None)
 }
 
 #[allow(clippy::type_complexity)]

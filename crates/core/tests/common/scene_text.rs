@@ -72,3 +72,43 @@ pub fn plane_wall(point: [f64; 3], normal: [f64; 3], material: &str) -> String {
          material = \"{material}\"\n\n"
     )
 }
+
+/// A rigid sphere of `material` as the `[projectile]` block.
+pub fn rigid_sphere(
+    material: &str,
+    diameter: f64,
+    position: [f64; 3],
+    velocity: [f64; 3],
+) -> String {
+    format!(
+        "[projectile]\nkind = \"rigid\"\nmaterial = \"{material}\"\nshape = \"sphere\"\n\
+         diameter = {diameter:?}\nposition = {position:?}\nvelocity = {velocity:?}\n\n"
+    )
+}
+
+/// The `[surface]` block: the plane depths are measured from.
+pub fn surface(point: [f64; 3], normal: [f64; 3]) -> String {
+    format!("[surface]\npoint = {point:?}\nnormal = {normal:?}\n\n")
+}
+
+/// The laws and container of the jostling-bed determinism and checkpoint
+/// scenes: sand (E 100 MPa) and steel (E 200 GPa, 7800 kg/m³); sand–sand
+/// restitution 0.5, friction 0.5 and spring–dashpot rolling 0.1; sand–steel
+/// restitution 0.4, friction 0.3 and, if given, spring–dashpot rolling; an
+/// open steel box of 30 × 30 × 100 mm.
+pub fn rolling_sand_in_steel_box(sand_steel_rolling: Option<f64>) -> String {
+    let sand_steel = hertz_mindlin("sand", "steel", 0.4, 0.3);
+    let sand_steel = match sand_steel_rolling {
+        Some(mu) => with_rolling(&sand_steel, mu, Some("spring-dashpot")),
+        None => sand_steel,
+    };
+    material("sand", 1.0e8, 0.3, 2650.0)
+        + &material("steel", 2.0e11, 0.3, 7800.0)
+        + &with_rolling(
+            &hertz_mindlin("sand", "sand", 0.5, 0.5),
+            0.1,
+            Some("spring-dashpot"),
+        )
+        + &sand_steel
+        + &open_box([0.03, 0.03, 0.1], "steel")
+}
