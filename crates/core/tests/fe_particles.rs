@@ -4,39 +4,21 @@
 //! of a small bed struck by an FE sphere, its checkpoint resumed bit for
 //! bit, and the tunnelling warning on both sides of its threshold.
 
+mod common;
+use common::*;
 use soilpen_core::checkpoint::CheckpointFile;
 use soilpen_core::scene::Scene;
 use soilpen_core::Simulation;
 use std::path::Path;
 
+/// Grain and body materials (density 2500 kg/m³) with the grain–grain and
+/// grain–body Hertz–Mindlin laws.
 fn materials(e_grain: f64, e_body: f64, restitution: f64, friction: f64) -> String {
-    format!(
-        r#"
-[[materials]]
-name = "grain"
-youngs_modulus = {e_grain:e}
-poisson_ratio = 0.3
-density = 2500.0
-
-[[materials]]
-name = "body"
-youngs_modulus = {e_body:e}
-poisson_ratio = 0.3
-density = 2500.0
-
-[[interactions]]
-materials = ["grain", "grain"]
-model = "hertz-mindlin"
-restitution = {restitution}
-friction = {friction}
-
-[[interactions]]
-materials = ["grain", "body"]
-model = "hertz-mindlin"
-restitution = {restitution}
-friction = {friction}
-"#
-    )
+    "\n".to_string()
+        + &material("grain", e_grain, 0.3, 2500.0)
+        + &material("body", e_body, 0.3, 2500.0)
+        + &hertz_mindlin("grain", "grain", restitution, friction)
+        + &hertz_mindlin("grain", "body", restitution, friction)
 }
 
 fn particle(x: [f64; 3], v: [f64; 3], r: f64) -> String {
@@ -311,39 +293,13 @@ fn flyby(dt: f64) -> Simulation {
     let x = 0.015 + 1.75e-3;
     let z_com = 10.535e-3 + 0.0075;
     let text = format!(
-        r#"[simulation]
-duration = 1.0
-dt = {dt:e}
-skin = 1.0
-gravity = [0.0, 0.0, 0.0]
-
-[[materials]]
-name = "grain"
-youngs_modulus = 1.0e8
-poisson_ratio = 0.3
-density = 2500.0
-
-[[materials]]
-name = "body"
-youngs_modulus = 2.0e6
-poisson_ratio = 0.3
-density = 1000.0
-
-[[interactions]]
-materials = ["grain", "grain"]
-model = "linear"
-restitution = 1.0
-normal_stiffness = 1.0e3
-tangential_stiffness = 0.0
-
-[[interactions]]
-materials = ["grain", "body"]
-model = "linear"
-restitution = 1.0
-normal_stiffness = 1.0e3
-tangential_stiffness = 0.0
-
-{}
+        "[simulation]\nduration = 1.0\ndt = {dt:e}\nskin = 1.0\ngravity = [0.0, 0.0, 0.0]\n\n"
+    ) + &material("grain", 1.0e8, 0.3, 2500.0)
+        + &material("body", 2.0e6, 0.3, 1000.0)
+        + &linear("grain", "grain", 1.0, 1.0e3, 0.0)
+        + &linear("grain", "body", 1.0, 1.0e3, 0.0)
+        + &format!(
+            r#"{}
 [projectile]
 kind = "deformable"
 material = "body"
@@ -356,9 +312,9 @@ position = [0.0, 0.0, {z_com:e}]
 velocity = [0.0, 0.0, {:e}]
 axis = [0.0, 0.0, -1.0]
 "#,
-        particle([x, 0.0, 0.0], [0.0; 3], r),
-        -v
-    );
+            particle([x, 0.0, 0.0], [0.0; 3], r),
+            -v
+        );
     let s = Scene::from_toml_str(&text, None).unwrap();
     Simulation::new(&s, Path::new(".")).unwrap()
 }

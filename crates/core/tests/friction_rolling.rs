@@ -7,33 +7,9 @@ use common::*;
 
 const G: f64 = 9.81;
 
+/// [`soft_steel_on_plane`] with `extra` lines in the steel–steel law.
 fn plane_scene(extra: &str) -> soilpen_core::scene::Scene {
-    scene_from(&format!(
-        r#"
-[simulation]
-duration = 1.0
-dt_safety = 0.2
-threads = 1
-
-[[materials]]
-name = "steel"
-youngs_modulus = 2.0e9
-poisson_ratio = 0.3
-density = 7800.0
-
-[[interactions]]
-materials = ["steel", "steel"]
-model = "hertz-mindlin"
-restitution = 0.3
-{extra}
-
-[[walls]]
-type = "plane"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-material = "steel"
-"#
-    ))
+    scene_from(&soft_steel_on_plane(extra))
 }
 
 fn resting_sphere(s: &mut soilpen_core::scene::Scene, r: f64, v: [f64; 3], w: [f64; 3]) {

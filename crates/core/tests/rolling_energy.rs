@@ -12,34 +12,9 @@ const G: f64 = 9.81;
 /// spinning slowly about a horizontal axis, constant-torque rolling resistance.
 fn spinning_sphere(w0: f64) -> soilpen_core::Simulation {
     let r: f64 = 0.005;
-    let mut s = scene_from(
-        r#"
-[simulation]
-duration = 1.0
-dt_safety = 0.2
-threads = 1
-
-[[materials]]
-name = "steel"
-youngs_modulus = 2.0e9
-poisson_ratio = 0.3
-density = 7800.0
-
-[[interactions]]
-materials = ["steel", "steel"]
-model = "hertz-mindlin"
-restitution = 0.3
-friction = 0.0
-rolling_friction = 0.5
-rolling_model = "constant"
-
-[[walls]]
-type = "plane"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-material = "steel"
-"#,
-    );
+    let mut s = scene_from(&soft_steel_on_plane(
+        "friction = 0.0\nrolling_friction = 0.5\nrolling_model = \"constant\"",
+    ));
     let e = 2.0e9 / (2.0 * (1.0 - 0.09));
     let m = 7800.0 * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
     let d = (3.0 * m * G / (4.0 * e * r.sqrt())).powf(2.0 / 3.0);

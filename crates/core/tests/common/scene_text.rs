@@ -112,3 +112,32 @@ pub fn rolling_sand_in_steel_box(sand_steel_rolling: Option<f64>) -> String {
         + &sand_steel
         + &open_box([0.03, 0.03, 0.1], "steel")
 }
+
+/// A `linear` spring–dashpot `[[interactions]]` block between `a` and `b`.
+pub fn linear(
+    a: &str,
+    b: &str,
+    restitution: f64,
+    normal_stiffness: f64,
+    tangential_stiffness: f64,
+) -> String {
+    format!(
+        "[[interactions]]\nmaterials = [\"{a}\", \"{b}\"]\nmodel = \"linear\"\n\
+         restitution = {restitution:?}\nnormal_stiffness = {normal_stiffness:?}\n\
+         tangential_stiffness = {tangential_stiffness:?}\n\n"
+    )
+}
+
+/// Soft steel (E 2 GPa, 7800 kg/m³) over a steel plane through the origin
+/// facing +z, `dt_safety` 0.2 on one thread: the rolling tests' scene. The
+/// steel–steel law has restitution 0.3 and then the `law_extra` lines.
+pub fn soft_steel_on_plane(law_extra: &str) -> String {
+    let law = hertz_mindlin_default_friction("steel", "steel", 0.3);
+    "[simulation]\nduration = 1.0\ndt_safety = 0.2\nthreads = 1\n\n".to_string()
+        + &material("steel", 2.0e9, 0.3, 7800.0)
+        + law.trim_end_matches('\n')
+        + "\n"
+        + law_extra
+        + "\n\n"
+        + &plane_wall([0.0; 3], [0.0, 0.0, 1.0], "steel")
+}
