@@ -12,6 +12,8 @@
 //! result moves by < 1e-6 when the step is halved), independently of the
 //! engine's velocity Verlet.
 
+mod common;
+use common::*;
 use soilpen_core::materials::restitution_beta;
 use soilpen_core::scene::Scene;
 use soilpen_core::Simulation;
@@ -41,37 +43,22 @@ fn clipped_restitution(e: f64) -> f64 {
     }
 }
 
-const SCENE: &str = r#"
-[simulation]
+/// Two quartz grains (r = 2 mm) meeting head on at 5 m/s each, without
+/// gravity, restitution 0.1 and friction 0.3, at `dt = "auto"`.
+fn scene_text() -> String {
+    r#"[simulation]
 duration = 1.0e-4
 dt = "auto"
 gravity = [0.0, 0.0, 0.0]
 threads = 1
 
-[[materials]]
-name = "quartz"
-youngs_modulus = 7.0e10
-poisson_ratio = 0.25
-density = 2650.0
-
-[[interactions]]
-materials = ["quartz", "quartz"]
-model = "hertz-mindlin"
-restitution = 0.1
-friction = 0.3
-
-[[particles]]
-position = [-0.0020001, 0.0, 0.0]
-velocity = [5.0, 0.0, 0.0]
-radius = 0.002
-material = "quartz"
-
-[[particles]]
-position = [0.0020001, 0.0, 0.0]
-velocity = [-5.0, 0.0, 0.0]
-radius = 0.002
-material = "quartz"
-"#;
+"#
+    .to_string()
+        + &material("quartz", 7.0e10, 0.25, 2650.0)
+        + &hertz_mindlin("quartz", "quartz", 0.1, 0.3)
+        + &particle([-0.0020001, 0.0, 0.0], [5.0, 0.0, 0.0], 0.002, "quartz")
+        + &particle([0.0020001, 0.0, 0.0], [-5.0, 0.0, 0.0], 0.002, "quartz")
+}
 
 #[test]
 fn reference_restitution_is_resolved() {
@@ -89,8 +76,10 @@ fn reference_restitution_is_resolved() {
 /// collision at `dt_safety` (`None`: the default).
 fn collide(dt_safety: Option<f64>) -> (f64, f64, String) {
     let text = match dt_safety {
-        Some(s) => SCENE.replace("dt = \"auto\"", &format!("dt = \"auto\"\ndt_safety = {s}")),
-        None => SCENE.to_string(),
+        Some(s) => {
+            scene_text().replace("dt = \"auto\"", &format!("dt = \"auto\"\ndt_safety = {s}"))
+        }
+        None => scene_text(),
     };
     let scene = Scene::from_toml_str(&text, None).unwrap();
     let mut sim = Simulation::new(&scene, Path::new(".")).unwrap();

@@ -5,24 +5,25 @@
 //! `v t − gap` beyond the plane, and nothing deforms the body, so no FE
 //! guard speaks.
 
+mod common;
+use common::*;
 use soilpen_core::scene::Scene;
 use soilpen_core::Simulation;
 use std::path::Path;
 
+/// A steel sphere (30 mm, E 210 GPa) of `kind` in free flight at 20 m/s
+/// towards the surface plane z = 0, its front 35 mm above it.
 fn scene(kind: &str) -> String {
-    format!(
-        r#"[simulation]
+    r#"[simulation]
 duration = 0.005
 dt = 2.0e-7               # under the 5 mm elements' Courant step (~3e-7 s)
 gravity = [0.0, 0.0, 0.0]
 
-[[materials]]
-name = "steel"
-youngs_modulus = 2.1e11
-poisson_ratio = 0.3
-density = 7850.0
-
-[projectile]
+"#
+    .to_string()
+        + &material("steel", 2.1e11, 0.3, 7850.0)
+        + &format!(
+            r#"[projectile]
 kind = "{kind}"
 material = "steel"
 shape = "sphere"
@@ -31,11 +32,9 @@ element_size = 0.005
 position = [0.0, 0.0, 0.05]
 velocity = [0.0, 0.0, -20.0]
 
-[surface]
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
 "#
-    )
+        )
+        + &surface([0.0; 3], [0.0, 0.0, 1.0])
 }
 
 fn measures(kind: &str) -> (f64, f64, f64, usize, Vec<String>) {

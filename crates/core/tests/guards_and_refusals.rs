@@ -6,25 +6,16 @@ use common::*;
 use soilpen_core::scene::{ParticleSpec, Scene, TimeStepSpec};
 use soilpen_core::{EngineError, Simulation};
 
+/// Sand without gravity on one thread; the sand–sand law is `model` (its
+/// `model = ...` line and parameters).
 fn base(model: &str) -> Scene {
-    scene_from(&format!(
-        r#"
-[simulation]
-duration = 1.0
-gravity = [0.0, 0.0, 0.0]
-threads = 1
-
-[[materials]]
-name = "sand"
-youngs_modulus = 1.0e8
-poisson_ratio = 0.3
-density = 2650.0
-
-[[interactions]]
-materials = ["sand", "sand"]
-{model}
-"#
-    ))
+    scene_from(
+        &(simulation(1.0, None, Some([0.0; 3]), 1)
+            + &material("sand", 1.0e8, 0.3, 2650.0)
+            + "[[interactions]]\nmaterials = [\"sand\", \"sand\"]\n"
+            + model
+            + "\n"),
+    )
 }
 
 fn hertz() -> Scene {
@@ -213,37 +204,19 @@ fn frictionless_scene_builds_no_rotation() {
 #[test]
 fn cylinder_wall_reflects_elastically() {
     let mut s = scene_from(
-        r#"
-[simulation]
-duration = 1.0
-dt_safety = 0.05
-gravity = [0.0, 0.0, 0.0]
-threads = 1
-[[materials]]
-name = "sand"
-youngs_modulus = 1.0e8
-poisson_ratio = 0.3
-density = 2650.0
-[[materials]]
-name = "rigid"
-youngs_modulus = 1.0e20
-poisson_ratio = 0.3
-density = 1.0
-[[interactions]]
-materials = ["sand", "sand"]
-model = "hertz-mindlin"
-restitution = 1.0
-[[interactions]]
-materials = ["sand", "rigid"]
-model = "hertz-mindlin"
-restitution = 1.0
-[[walls]]
+        &("[simulation]\nduration = 1.0\ndt_safety = 0.05\ngravity = [0.0, 0.0, 0.0]\nthreads = 1\n"
+            .to_string()
+            + &material("sand", 1.0e8, 0.3, 2650.0)
+            + &material("rigid", 1.0e20, 0.3, 1.0)
+            + &hertz_mindlin_default_friction("sand", "sand", 1.0)
+            + &hertz_mindlin_default_friction("sand", "rigid", 1.0)
+            + r#"[[walls]]
 type = "cylinder"
 point = [0.0, 0.0, 0.0]
 axis = [0.0, 0.0, 1.0]
 radius = 0.005
 material = "rigid"
-"#,
+"#),
     );
     s.particles = vec![particle([0.0; 3], [1.0, 0.0, 0.3])];
     let mut sim = Simulation::new(&s, &case("")).unwrap();

@@ -141,3 +141,11 @@ pub fn soft_steel_on_plane(law_extra: &str) -> String {
         + "\n\n"
         + &plane_wall([0.0; 3], [0.0, 0.0, 1.0], "steel")
 }
+
+/// A `[[particles]]` block: one sphere of `material`.
+pub fn particle(position: [f64; 3], velocity: [f64; 3], radius: f64, material: &str) -> String {
+    format!(
+        "[[particles]]\nposition = {position:?}\nvelocity = {velocity:?}\nradius = {radius:?}\n\
+         material = \"{material}\"\n\n"
+    )
+}
