@@ -232,14 +232,7 @@ fn open_body<const ROT: bool>(
         vp[l] = v[l] + dv;
         let dx = v[l] * dt;
         x[l] += dx;
-        let d2 = dx.norm_squared();
-        if d2 > r.max_step.0 {
-            r.max_step = (d2, c * BLOCK + l);
-        }
-        r.max_since_rebuild = r.max_since_rebuild.max((x[l] - x0[l]).norm_squared());
-        if r.non_finite.is_none() && !finite(&x[l]) {
-            r.non_finite = Some(c * BLOCK + l);
-        }
+        r.note(&dx, &x[l], &x0[l], c * BLOCK + l);
     }
     (bad, r)
 }
@@ -279,14 +272,7 @@ fn drift_x(x: &mut [V3], v: &[V3], x0: &[V3], a: &[bool], dt: f64, c: usize) -> 
         }
         let dx = v[l] * dt;
         x[l] += dx;
-        let d2 = dx.norm_squared();
-        if d2 > r.max_step.0 {
-            r.max_step = (d2, c * BLOCK + l);
-        }
-        r.max_since_rebuild = r.max_since_rebuild.max((x[l] - x0[l]).norm_squared());
-        if r.non_finite.is_none() && !x[l].iter().all(|q| q.is_finite()) {
-            r.non_finite = Some(c * BLOCK + l);
-        }
+        r.note(&dx, &x[l], &x0[l], c * BLOCK + l);
     }
     r
 }
@@ -325,6 +311,22 @@ pub struct DriftReport {
     pub max_since_rebuild: f64,
     /// First internal particle whose position is not finite.
     pub non_finite: Option<usize>,
+}
+
+impl DriftReport {
+    /// Notes internal particle `i`, moved by `dx` to `x` (`x0`: its
+    /// position at the last rebuild).
+    #[inline(always)]
+    fn note(&mut self, dx: &V3, x: &V3, x0: &V3, i: usize) {
+        let d2 = dx.norm_squared();
+        if d2 > self.max_step.0 {
+            self.max_step = (d2, i);
+        }
+        self.max_since_rebuild = self.max_since_rebuild.max((x - x0).norm_squared());
+        if self.non_finite.is_none() && !finite(x) {
+            self.non_finite = Some(i);
+        }
+    }
 }
 
 /// `x += v dt`; reports step and accumulated displacements.
