@@ -203,6 +203,20 @@ impl Guards {
         );
     }
 
+    /// The rigid projectile's surface reached wall `wall` (a `[[walls]]`
+    /// index) by `depth`: it passes through walls (no projectile–wall
+    /// contact is modelled), a warning.
+    pub fn projectile_through_wall(&mut self, wall: usize, depth: f64, at: At) {
+        const Q: &str = "projectile reaches a wall";
+        self.warn(
+            Q,
+            format!(
+                "warning: the rigid projectile reached walls[{wall}] ({depth:.3e} m into its plane; wall faces are unbounded, a box's sides extend above an open top) at step {} (t = {:.6e} s); a rigid projectile does not contact walls and passes through them, so what follows is not a wall impact (use kind = \"deformable\" for a projectile against walls, or a larger container)",
+                at.step, at.time
+            ),
+        );
+    }
+
     /// Hourglass work over stress work of a deformable projectile: above
     /// 10 % the one-point elements' hourglass control carries too much of
     /// the deformation (REFERENCES.md §4), a warning.

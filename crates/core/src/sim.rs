@@ -299,6 +299,12 @@ impl Simulation {
         }
         if let Some(pr) = &mut self.projectile {
             pr.drift(&g, dt, at.step, at.time)?;
+            if self.step.is_multiple_of(ENERGY_CHECK_EVERY) {
+                if let Some((face, depth)) = pr.wall_reached(&self.walls.faces) {
+                    let wall = self.walls.wall_of_face[face];
+                    self.guards.projectile_through_wall(wall, depth, at);
+                }
+            }
         }
         let (disp, who) = d.max_step;
         if !self.particles.is_empty() {

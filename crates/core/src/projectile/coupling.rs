@@ -37,8 +37,9 @@
 //! through [`crate::energy::EnergyReport::add_body`].
 //!
 //! **Not modelled here**: projectile–wall contact (the projectile passes
-//! through walls; no projectile–wall law is asked for), and the projectile
-//! leaving `guards.domain` (it is not removed).
+//! through walls; no projectile–wall law is asked for; the run warns when
+//! its surface reaches a wall, [`ProjectileCoupling::wall_reached`]), and
+//! the projectile leaving `guards.domain` (it is not removed).
 
 use super::contact::{
     last_spin_of, particle_contact, ParticleKinematics, ProjectileContact, ProjectileKinematics,
@@ -56,6 +57,7 @@ use crate::error::StabilityError;
 use crate::materials::{LawClass, MaterialTable, PairParams};
 use crate::particles::ParticleStore;
 use crate::scene::{ContactModelKind, SceneError};
+use crate::walls::WallFace;
 use crate::EngineError;
 use nalgebra::UnitQuaternion;
 use rayon::prelude::*;
@@ -666,6 +668,20 @@ impl ProjectileCoupling {
         };
         let criteria = SkidCriteria::for_diameter(self.diameter);
         measure(&samples, surface, &extent, &criteria).ok()
+    }
+
+    /// The first wall face the body's surface reaches (gap of the centre
+    /// below the body's extent towards the face), with the penetration
+    /// \[m\]: the rigid projectile does not contact walls (module doc).
+    pub fn wall_reached(&self, faces: &[WallFace]) -> Option<(usize, f64)> {
+        let b = &self.state.body;
+        faces.iter().enumerate().find_map(|(k, f)| {
+            let (gap, n) = f.gap(&b.position);
+            let reach = self
+                .shape
+                .support(&b.orientation.inverse_transform_vector(&-n));
+            (gap < reach).then_some((k, reach - gap))
+        })
     }
 
     /// The state (body, last forces, histories).
