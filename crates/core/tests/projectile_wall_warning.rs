@@ -2,6 +2,9 @@
 //! reaches one says so in its warnings, naming the wall, step and time;
 //! a projectile that stays clear of the walls gets no such warning.
 
+mod common;
+
+use common::{material, plane_wall, rigid_sphere, simulation};
 use soilpen_core::scene::Scene;
 use soilpen_core::Simulation;
 use std::path::Path;
@@ -10,40 +13,11 @@ use std::path::Path;
 /// walls[0] is a plane far to the side), starting with its lowest point
 /// 5 mm above it, for 1 ms.
 fn run(v: f64) -> Vec<String> {
-    let text = format!(
-        r#"[simulation]
-duration = 1.0e-3
-dt = 1.0e-6
-gravity = [0.0, 0.0, 0.0]
-
-[[materials]]
-name = "steel"
-youngs_modulus = 2.1e11
-poisson_ratio = 0.3
-density = 7850.0
-
-[[walls]]
-type = "plane"
-point = [-1.0, 0.0, 0.0]
-normal = [1.0, 0.0, 0.0]
-material = "steel"
-
-[[walls]]
-type = "plane"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-material = "steel"
-
-[projectile]
-kind = "rigid"
-material = "steel"
-shape = "sphere"
-diameter = 0.03
-position = [0.0, 0.0, 0.02]
-velocity = [0.0, 0.0, {}]
-"#,
-        -v
-    );
+    let text = simulation(1.0e-3, Some(1.0e-6), Some([0.0; 3]), 0)
+        + &material("steel", 2.1e11, 0.3, 7850.0)
+        + &plane_wall([-1.0, 0.0, 0.0], [1.0, 0.0, 0.0], "steel")
+        + &plane_wall([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], "steel")
+        + &rigid_sphere("steel", 0.03, [0.0, 0.0, 0.02], [0.0, 0.0, -v]);
     let s = Scene::from_toml_str(&text, None).unwrap();
     let mut sim = Simulation::new(&s, Path::new(".")).unwrap();
     sim.run().unwrap();
