@@ -44,7 +44,7 @@
 use super::contact::{
     last_spin_of, particle_contact, ParticleKinematics, ProjectileContact, ProjectileKinematics,
 };
-use super::measures::{measure, PenetrationMeasures, ProjectileExtent, SkidCriteria, SurfacePlane};
+use super::measures::{PenetrationMeasures, ProjectileExtent, SurfacePlane};
 use super::rigid::RigidBody;
 use super::shape::{Geometry, Shape};
 use super::spec::ProjectileSpec;
@@ -650,24 +650,16 @@ impl ProjectileCoupling {
     /// (no line of flight: the projectile started at rest; bad normal).
     pub fn measures(&self, surface: &SurfacePlane, time: f64) -> Option<PenetrationMeasures> {
         let b = &self.state.body;
-        let samples = self.track.with_current(time, b.position, b.velocity);
-        let v0 = samples.first()?.velocity;
-        let s0 = v0.norm();
-        if !(s0.is_finite() && s0 > 0.0) {
-            return None;
-        }
-        let d = v0 / s0;
-        let nn = surface.normal / surface.normal.norm();
-        let extent = ProjectileExtent {
+        let extent = |d: &V3, nn: &V3| ProjectileExtent {
             lead: self
                 .shape
-                .support(&self.initial_orientation.inverse_transform_vector(&d)),
+                .support(&self.initial_orientation.inverse_transform_vector(d)),
             reach: self
                 .shape
                 .support(&b.orientation.inverse_transform_vector(&-nn)),
         };
-        let criteria = SkidCriteria::for_diameter(self.diameter);
-        measure(&samples, surface, &extent, &criteria).ok()
+        self.track
+            .measures(surface, time, b.position, b.velocity, self.diameter, extent)
     }
 
     /// The first wall face the body's surface reaches (gap of the centre

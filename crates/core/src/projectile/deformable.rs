@@ -16,7 +16,7 @@ use super::fe::gmsh;
 use super::fe::mesher::mesh_shape;
 use super::fe::surface_coupling::{particle_share_factor, SurfaceCoupling};
 use super::fe::{fe_walls, FeMaterial, FeWall, Hardening, HourglassControl, HourglassForm};
-use super::measures::{measure, PenetrationMeasures, ProjectileExtent, SkidCriteria, SurfacePlane};
+use super::measures::{PenetrationMeasures, ProjectileExtent, SurfacePlane};
 use super::spec::ProjectileSpec;
 use super::trajectory::Trajectory;
 use crate::contact::V3;
@@ -164,26 +164,18 @@ impl DeformableProjectile {
     /// doc); `None` when they cannot be taken (it started at rest).
     pub fn measures(&self, surface: &SurfacePlane, time: f64) -> Option<PenetrationMeasures> {
         let c = self.body.centre_of_mass();
-        let samples = self
-            .track
-            .with_current(time, c, self.body.centre_of_mass_velocity());
-        let s0 = samples.first()?.velocity.norm();
-        if !(s0.is_finite() && s0 > 0.0) {
-            return None;
-        }
-        let down = -surface.normal / surface.normal.norm();
-        let reach = self
-            .body
-            .positions()
-            .iter()
-            .map(|x| (x - c).dot(&down))
-            .fold(f64::NEG_INFINITY, f64::max);
-        let extent = ProjectileExtent {
+        let extent = |_: &V3, nn: &V3| ProjectileExtent {
             lead: self.lead,
-            reach,
+            reach: self
+                .body
+                .positions()
+                .iter()
+                .map(|x| (c - x).dot(nn))
+                .fold(f64::NEG_INFINITY, f64::max),
         };
-        let criteria = SkidCriteria::for_diameter(self.diameter);
-        measure(&samples, surface, &extent, &criteria).ok()
+        let v = self.body.centre_of_mass_velocity();
+        self.track
+            .measures(surface, time, c, v, self.diameter, extent)
     }
 
     /// The coupling to the particles, if any.

@@ -2,7 +2,9 @@
 //! fixed clock (rigid and deformable projectiles alike), and its checkpoint.
 
 use super::coupling::{next_multiple, ProjectileSample};
-use super::measures::TrajectorySample;
+use super::measures::{
+    measure, PenetrationMeasures, ProjectileExtent, SkidCriteria, SurfacePlane, TrajectorySample,
+};
 use crate::checkpoint::{CheckpointError, Checkpointable, Decoder, Encoder};
 use crate::contact::V3;
 
@@ -52,9 +54,33 @@ impl Trajectory {
         &self.samples
     }
 
+    /// Penetration measures of the record, with the current centre
+    /// `position` and `velocity` at `time` appended, against `surface`;
+    /// `extent(d, n)` gives the body's extent for the initial unit line of
+    /// flight `d` and the unit surface normal `n`. `None` when they cannot
+    /// be taken (it started at rest; bad input to [`measure`]).
+    pub fn measures(
+        &self,
+        surface: &SurfacePlane,
+        time: f64,
+        position: V3,
+        velocity: V3,
+        diameter: f64,
+        extent: impl FnOnce(&V3, &V3) -> ProjectileExtent,
+    ) -> Option<PenetrationMeasures> {
+        let samples = self.with_current(time, position, velocity);
+        let v0 = samples.first()?.velocity;
+        let s0 = v0.norm();
+        if !(s0.is_finite() && s0 > 0.0) {
+            return None;
+        }
+        let e = extent(&(v0 / s0), &(surface.normal / surface.normal.norm()));
+        measure(&samples, surface, &e, &SkidCriteria::for_diameter(diameter)).ok()
+    }
+
     /// The record as measure input, with the state at `time` appended when
     /// it is newer than the last sample.
-    pub fn with_current(&self, time: f64, position: V3, velocity: V3) -> Vec<TrajectorySample> {
+    fn with_current(&self, time: f64, position: V3, velocity: V3) -> Vec<TrajectorySample> {
         let mut out: Vec<TrajectorySample> = self
             .samples
             .iter()

@@ -58,7 +58,7 @@ impl BarImpact {
                 "needs a scene without particles (the bar and one plane wall)",
             ));
         }
-        let (point_mat, normal) = match scene.walls.as_slice() {
+        let (wall_mat, normal) = match scene.walls.as_slice() {
             [WallSpec::Plane {
                 normal, material, ..
             }] => (material, *normal),
@@ -71,7 +71,7 @@ impl BarImpact {
                 .find(|m| m.name == name)
                 .ok_or_else(|| bad(&format!("material `{name}` is not defined")))
         };
-        let (bar, wall) = (mat(&p.material)?, mat(point_mat)?);
+        let (bar, wall) = (mat(&p.material)?, mat(wall_mat)?);
         if bar.yield_stress.is_some() {
             return Err(bad(&format!(
                 "the bar's material `{}` has a yield_stress: the reference is elastic",
