@@ -186,7 +186,9 @@ mod tests {
     use super::*;
     use crate::scene::Scene;
 
-    fn scene(aim: &str, extra: &str) -> Result<Scene, SceneError> {
+    /// A steel projectile (`body`: its shape keys) aimed by `aim` at the
+    /// plane z = `surface_z`; `extra`: more `[projectile]` keys.
+    fn scene_of(body: &str, aim: &str, extra: &str, surface_z: f64) -> Result<Scene, SceneError> {
         let text = format!(
             r#"
 [simulation]
@@ -198,17 +200,21 @@ poisson_ratio = 0.3
 density = 7850.0
 [projectile]
 material = "steel"
-shape = "sphere"
-diameter = 0.03
+{body}
 {extra}
 [projectile.aim]
 {aim}
 [surface]
-point = [0.0, 0.0, 0.3]
+point = [0.0, 0.0, {surface_z:?}]
 normal = [0.0, 0.0, 1.0]
 "#
         );
         Scene::from_toml_str(&text, None)
+    }
+
+    /// A 30 mm sphere aimed at the plane z = 0.3.
+    fn scene(aim: &str, extra: &str) -> Result<Scene, SceneError> {
+        scene_of("shape = \"sphere\"\ndiameter = 0.03", aim, extra, 0.3)
     }
 
     #[test]
@@ -245,31 +251,15 @@ normal = [0.0, 0.0, 1.0]
 
     #[test]
     fn a_cylinder_is_aimed_by_its_nose_tip() {
-        let text = r#"
-[simulation]
-duration = 1e-4
-[[materials]]
-name = "steel"
-youngs_modulus = 2.1e11
-poisson_ratio = 0.3
-density = 7850.0
-[projectile]
-material = "steel"
-shape = "cylinder"
-diameter = 0.02
-length = 0.1
-[projectile.aim]
-speed = 100.0
-angle = 90.0
-standoff = 0.005
-[surface]
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-"#;
-        let p = Scene::from_toml_str(text, None)
-            .unwrap()
-            .projectile
-            .unwrap();
+        let p = scene_of(
+            "shape = \"cylinder\"\ndiameter = 0.02\nlength = 0.1",
+            "speed = 100.0\nangle = 90.0\nstandoff = 0.005",
+            "",
+            0.0,
+        )
+        .unwrap()
+        .projectile
+        .unwrap();
         // A flat-nosed uniform cylinder: the COM is at mid-length, 0.05 m
         // behind the nose face, which starts 5 mm above the plane.
         assert!((p.position[2] - 0.055).abs() < 1e-12, "{:?}", p.position);
