@@ -39,10 +39,38 @@
 //! **Time step.** A crushed grain is denser for its size: its Rayleigh time
 //! grows as `r^-1/2` at fixed mass and its Hertz contact times grow, so the
 //! step chosen for the initial grains stays stable.
+//!
+//! **Fragments (`fragments = "split"`).** Instead, the grain of radius `r`
+//! and mass `m` becomes two fragments of radius `r_f = 2^(-1/3) r` and mass
+//! `m/2` (together its volume: its density), centred at `x ± (r − r_f) e`
+//! with `e` the direction of its largest contact force (the loading axis;
+//! [`axis`]). Each lies inside the parent's sphere, so no neighbour overlaps
+//! a fragment more than it overlapped the parent: the change releases
+//! stored energy and never creates it, booked as above. Each fragment takes
+//! the parent's rigid-body velocity at its centre, `v ± ω × (r − r_f) e`,
+//! and its spin: mass and linear momentum are kept, the kinetic energy
+//! changes by `m |ω × (r − r_f) e|² / 2` minus the spin energy the smaller
+//! moments of inertia lose (booked in `crushing`; angular momentum about
+//! the parent's centre is not kept exactly). The siblings overlap each
+//! other by `1.18 r` and do not interact until they have been apart once
+//! ([`siblings`]). A fragment splits again while its own fragments stay at
+//! or above the floor. The fragments are denser than nothing: at the
+//! grain's density they are smaller, so the automatic step is sized for the
+//! smallest fragment the floor allows ([`Crushing::smallest_fragments`]).
 
+use crate::contact::V3;
 use crate::materials::MaterialTable;
 use crate::particles::ParticleStore;
-use crate::scene::CrushingSpec;
+use crate::scene::{CrushingSpec, FragmentModel};
+
+pub mod axis;
+pub mod siblings;
+
+use siblings::Siblings;
+
+/// Fragment radius over the grain's with `fragments = "split"`: 2^(-1/3),
+/// two fragments of the grain's volume.
+pub const FRAGMENT_RATIO: f64 = 0.7937005259840998;
 
 /// The rule of one crushable material.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -53,6 +81,8 @@ struct Rule {
     ratio: f64,
     /// Smallest radius a crushed grain may take \[m\].
     floor: f64,
+    /// Two fragments (`"split"`) rather than one denser grain.
+    split: bool,
 }
 
 /// The crushing rules of a scene and what they did.
@@ -64,6 +94,8 @@ pub struct Crushing {
     events: u64,
     /// Largest contact force per particle of the current step (scratch).
     f_max: Vec<f64>,
+    /// Sibling fragments that may not interact yet (`"split"` only).
+    siblings: Siblings,
 }
 
 impl Crushing {
@@ -87,17 +119,90 @@ impl Crushing {
                 .filter(|&k| particles.material[k] as usize == m)
                 .map(|k| particles.radius[k])
                 .fold(f64::INFINITY, f64::min);
+            let split = s.fragments == FragmentModel::Split;
             rules[m] = Some(Rule {
                 strength: s.strength,
-                ratio: s.radius_ratio,
+                ratio: if split {
+                    FRAGMENT_RATIO
+                } else {
+                    s.radius_ratio
+                },
                 floor: s.min_radius_ratio * r_min,
+                split,
             });
         }
         Some(Self {
             rules,
             events: 0,
             f_max: Vec::new(),
+            siblings: Siblings::default(),
         })
+    }
+
+    /// Whether some rule splits grains into fragments (`"split"`).
+    pub fn splits(&self) -> bool {
+        self.rules.iter().flatten().any(|r| r.split)
+    }
+
+    /// Per material whose grains split: `(material index, floor radius
+    /// \[m\])`. No fragment is smaller than its material's floor, and a
+    /// fragment has its material's density.
+    pub fn smallest_fragments(&self) -> Vec<(usize, f64)> {
+        self.rules
+            .iter()
+            .enumerate()
+            .filter_map(|(m, r)| r.filter(|r| r.split).map(|r| (m, r.floor)))
+            .collect()
+    }
+
+    /// `particles` with, per material whose grains split, one more grain
+    /// at rest of the floor radius and the material's density (the
+    /// smallest fragment the rule allows) at the place of its first grain,
+    /// for the time step to be sized on, and a line saying so; `None`
+    /// without a `"split"` rule.
+    pub fn with_smallest_fragments(
+        &self,
+        particles: &ParticleStore,
+        table: &MaterialTable,
+    ) -> Option<(ParticleStore, String)> {
+        let fragments = self.smallest_fragments();
+        if fragments.is_empty() {
+            return None;
+        }
+        let mut p = particles.clone();
+        let mut what = Vec::new();
+        for (m, r) in fragments {
+            let Some(k) = (0..particles.len()).find(|&k| particles.material[k] as usize == m)
+            else {
+                continue;
+            };
+            let x = particles.position[k];
+            let mat = &table.materials[m];
+            p.push(
+                [x.x, x.y, x.z],
+                [0.0; 3],
+                [0.0; 3],
+                r,
+                mat.density,
+                m as u32,
+            );
+            what.push(format!("{} fragments down to R = {r:.3e} m", mat.name));
+        }
+        let why = format!(
+            "sized for the smallest crushing fragments ({})",
+            what.join(", ")
+        );
+        Some((p, why))
+    }
+
+    /// The sibling fragments that may not interact yet.
+    pub fn siblings(&self) -> &Siblings {
+        &self.siblings
+    }
+
+    /// The sibling pairs, mutable (re-indexing after a sort, release).
+    pub fn siblings_mut(&mut self) -> &mut Siblings {
+        &mut self.siblings
     }
 
     /// Crush events so far.
@@ -153,6 +258,38 @@ impl Crushing {
         }
         lost
     }
+
+    /// Crushes the `picked` grains (ascending internal index), splitting
+    /// those of a `"split"` rule along the unit loading axis `axes[k]` of
+    /// `picked[k]` (fragments appended in that order, sibling pairs
+    /// recorded) and shrinking the others; returns the kinetic energy the
+    /// change released \[J\] (booked as crushing; negative if it added).
+    pub fn apply(&mut self, p: &mut ParticleStore, picked: &[usize], axes: &[V3]) -> f64 {
+        let mut lost = 0.0;
+        for (&i, e) in picked.iter().zip(axes) {
+            let Some(rule) = self.rules[p.material[i] as usize] else {
+                continue;
+            };
+            if !rule.split {
+                lost += self.shrink(p, &[i]);
+                continue;
+            }
+            let r = p.radius[i];
+            let r_f = r * FRAGMENT_RATIO;
+            let before = kinetic_energy(p, i);
+            let j = p.split(i, r_f, (r - r_f) * e);
+            lost += before - kinetic_energy(p, i) - kinetic_energy(p, j);
+            self.siblings.add_split(p, i, j);
+            self.events += 1;
+        }
+        lost
+    }
+}
+
+/// Translational and rotational kinetic energy of particle `i` \[J\].
+fn kinetic_energy(p: &ParticleStore, i: usize) -> f64 {
+    0.5 * p.mass[i] * p.velocity[i].norm_squared()
+        + 0.5 * p.angular_velocity[i].norm_squared() / p.inv_inertia[i]
 }
 
 #[cfg(test)]
@@ -180,9 +317,11 @@ mod tests {
                 strength: 1e7,
                 ratio: 0.5,
                 floor,
+                split: false,
             })],
             events: 0,
             f_max: Vec::new(),
+            siblings: Siblings::default(),
         }
     }
 
@@ -197,6 +336,63 @@ mod tests {
             c.select(&small, vec![1e3]).is_empty(),
             "0.45 mm is below the 0.5 mm floor"
         );
+    }
+
+    fn split_rule() -> Crushing {
+        let mut c = rule(0.0);
+        c.rules[0] = c.rules[0].map(|r| Rule {
+            ratio: FRAGMENT_RATIO,
+            split: true,
+            ..r
+        });
+        c
+    }
+
+    #[test]
+    fn a_split_keeps_mass_momentum_and_volume_inside_the_parent_sphere() {
+        let mut p = store(&[2e-3, 1e-3]);
+        p.angular_velocity[0] = V3::new(3.0, -7.0, 40.0);
+        let (x, v, w, r, m) = (
+            p.position[0],
+            p.velocity[0],
+            p.angular_velocity[0],
+            p.radius[0],
+            p.mass[0],
+        );
+        let e = V3::new(1.0, 2.0, -2.0) / 3.0;
+        let ke0 = kinetic_energy(&p, 0) + kinetic_energy(&p, 1);
+        let mut c = split_rule();
+        c.siblings.reindex(&p.id);
+        let lost = c.apply(&mut p, &[0], &[e]);
+        assert_eq!((p.len(), c.events()), (3, 1));
+        assert_eq!(p.id, vec![0, 1, 2], "the second fragment takes the next id");
+        // Halving is exact in binary; the momentum sum is one rounding of
+        // v ± ω × offset (|v| = 1 m/s: 1e-15 is a few ulps).
+        assert_eq!(p.mass[0] + p.mass[2], m);
+        let momentum = p.mass[0] * p.velocity[0] + p.mass[2] * p.velocity[2];
+        assert!((momentum - m * v).norm() < 1e-15 * m, "{momentum:?}");
+        // Volume: 2 (2^(-1/3) r)³ = r³ to the rounding of the ratio's cube.
+        let vol = p.radius[0].powi(3) + p.radius[2].powi(3);
+        assert!((vol - r.powi(3)).abs() < 1e-12 * r.powi(3), "{vol:e}");
+        for k in [0, 2] {
+            // Inside the parent's sphere: |x_k − x| + r_f ≤ r (they touch
+            // it from inside, to rounding).
+            let reach = (p.position[k] - x).norm() + p.radius[k];
+            assert!(reach <= r * (1.0 + 1e-12), "fragment {k} reaches {reach:e}");
+            assert_eq!(p.angular_velocity[k], w, "spin kept");
+        }
+        // Mass-weighted centre kept; fragments on the axis.
+        let centre = 0.5 * (p.position[0] + p.position[2]);
+        assert!((centre - x).norm() < 1e-15);
+        assert!((p.position[0] - x).normalize().dot(&e) > 1.0 - 1e-12);
+        // The kinetic energy change is booked exactly: books + new = old.
+        let ke1: f64 = (0..3).map(|k| kinetic_energy(&p, k)).sum();
+        assert!(
+            (ke1 + lost - ke0).abs() < 1e-14 * ke0,
+            "{ke1} + {lost} vs {ke0}"
+        );
+        // The siblings are excluded; the untouched grain is not.
+        assert_eq!(c.siblings().pairs(), &[(0, 2)]);
     }
 
     #[test]

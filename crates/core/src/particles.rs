@@ -94,6 +94,51 @@ impl ParticleStore {
         inertia
     }
 
+    /// Splits particle `i` into two spheres of half its mass and radius
+    /// `radius` at its centre ± `offset` (a crushed grain's fragments, see
+    /// [`crate::crushing`]): the first keeps slot `i` and its id, the second
+    /// is appended with the next id (input order grows at the end); returns
+    /// its index. Each takes the rigid-body velocity of the parent at its
+    /// centre (`v ± ω × offset`, and likewise the predicted velocities),
+    /// the parent's spin, and an initial position displaced by the same
+    /// offset (the work of gravity is the parent's).
+    pub fn split(&mut self, i: usize, radius: f64, offset: Vector3<f64>) -> usize {
+        let k = self.len();
+        let mass = 0.5 * self.mass[i];
+        let inertia = sphere_inertia(mass, radius);
+        let (x, x0) = (self.position[i], self.initial_position[i]);
+        let u = self.angular_velocity[i].cross(&offset);
+        let u_pred = self.angular_velocity_pred[i].cross(&offset);
+        let (v, v_pred) = (self.velocity[i], self.velocity_pred[i]);
+        self.id.push(k as u32);
+        self.position.push(x - offset);
+        self.initial_position.push(x0 - offset);
+        self.velocity.push(v - u);
+        self.velocity_pred.push(v_pred - u_pred);
+        self.angular_velocity_pred
+            .push(self.angular_velocity_pred[i]);
+        self.angular_velocity.push(self.angular_velocity[i]);
+        self.force.push(Vector3::zeros());
+        self.torque.push(Vector3::zeros());
+        self.radius.push(radius);
+        self.mass.push(mass);
+        self.inv_mass.push(1.0 / mass);
+        self.inv_inertia.push(1.0 / inertia);
+        self.material.push(self.material[i]);
+        self.active.push(self.active[i]);
+        self.position[i] = x + offset;
+        self.initial_position[i] = x0 + offset;
+        self.velocity[i] = v + u;
+        self.velocity_pred[i] = v_pred + u_pred;
+        self.force[i] = Vector3::zeros();
+        self.torque[i] = Vector3::zeros();
+        self.radius[i] = radius;
+        self.mass[i] = mass;
+        self.inv_mass[i] = 1.0 / mass;
+        self.inv_inertia[i] = 1.0 / inertia;
+        k
+    }
+
     /// Reorders every array so that internal particle `k` becomes `order[k]`'s.
     pub fn permute(&mut self, order: &[u32]) {
         fn apply<T: Copy>(v: &mut Vec<T>, order: &[u32]) {

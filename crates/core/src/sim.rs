@@ -15,6 +15,7 @@ use crate::guards::{At, Guards};
 use crate::integrate::{kick_block, kick_drift};
 use crate::materials::{LawClass, MaterialTable};
 use crate::neighbors::cell_list::CellList;
+use crate::neighbors::exclusion::Exclusions;
 use crate::neighbors::filter::{self, Candidates};
 use crate::neighbors::verlet::{self, RebuildInput};
 use crate::neighbors::BLOCK;
@@ -159,9 +160,15 @@ impl Simulation {
                 .is_some_and(|c| c.makes_torque());
         // Projectile contact times count with the contact fraction; an FE
         // element's Courant step is itself a stable step.
+        let crushing = Crushing::new(&scene.crushing, &table, &particles);
+        // The step must hold for the smallest fragment a split may make.
+        let sized = crushing
+            .as_ref()
+            .and_then(|c| c.with_smallest_fragments(&particles, &table));
+        let dt_particles = sized.as_ref().map_or(&particles, |(p, _)| p);
         let mut extra: Vec<(f64, f64, String)> = projectile
             .as_ref()
-            .map_or(Vec::new(), |p| p.time_step_limits(&particles, &table))
+            .map_or(Vec::new(), |p| p.time_step_limits(dt_particles, &table))
             .into_iter()
             .map(|(t, why)| (t, timestep::CONTACT_STABLE_FRACTION, why))
             .collect();
@@ -184,7 +191,7 @@ impl Simulation {
                     .iter()
                     .fold(0.0f64, |a, v| a.max(v.norm()))
                     + vmax;
-                let limits = d.contact_time_limits(&particles, &table, m, v);
+                let limits = d.contact_time_limits(dt_particles, &table, m, v);
                 extra.extend(
                     limits
                         .into_iter()
@@ -195,23 +202,41 @@ impl Simulation {
         let v_projectile = projectile
             .as_ref()
             .map_or(0.0, |p| p.state().body.velocity.norm());
-        let reach = timestep::speed_reach(&particles, sim.gravity, v_projectile);
+        let reach = timestep::speed_reach(dt_particles, sim.gravity, v_projectile);
         let overlap_cap = sim.guards.overlap_abort;
         let stiff = projectile.as_ref().map_or(Vec::new(), |p| {
-            p.stiff_contacts(&particles, &table, overlap_cap)
+            p.stiff_contacts(dt_particles, &table, overlap_cap)
         });
-        let time_step = timestep::choose_with(
+        let mut time_step = timestep::choose_with(
             sim.dt,
             sim.dt_safety,
-            &particles,
+            dt_particles,
             &table,
             &walls,
             &extra,
             reach,
             &stiff,
             overlap_cap,
-        )?;
-        let crushing = Crushing::new(&scene.crushing, &table, &particles);
+        )
+        .map_err(|e| match (e, &sized) {
+            (
+                EngineError::TimeStepTooLarge {
+                    given,
+                    limit,
+                    reason,
+                },
+                Some((_, why)),
+            ) => EngineError::TimeStepTooLarge {
+                given,
+                limit,
+                reason: format!("{reason}; {why}"),
+            },
+            (e, _) => e,
+        })?;
+        if let Some((_, why)) = sized {
+            time_step.reason = format!("{}; {why}", time_step.reason);
+            time_step.limit_reason = format!("{}; {why}", time_step.limit_reason);
+        }
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(sim.threads)
             .build()
@@ -343,9 +368,14 @@ impl Simulation {
         }
         let mut need_rebuild = self.remove_outside(at)?;
         need_rebuild |= d.max_since_rebuild > 0.5 * self.skin;
+        // Sibling fragments apart for the first time become a contact pair.
+        let released = self.release_siblings();
         if need_rebuild {
             self.rebuild();
-        } else if self.since_filter > 0.5 * FILTER_SHARE * self.skin || self.since_filter.is_nan() {
+        } else if released
+            || self.since_filter > 0.5 * FILTER_SHARE * self.skin
+            || self.since_filter.is_nan()
+        {
             // (A NaN displacement refilters too, and resets the sum.)
             self.refilter();
         }
@@ -373,6 +403,12 @@ impl Simulation {
                     .tunnelling(t.particle as usize, t.displacement, t.radius, at);
             }
         }
+        // (A split re-sorts the particles: the id is taken before.)
+        let overlap_id = self
+            .particles
+            .id
+            .get(self.stats.max_overlap_particle)
+            .map_or(0, |&id| id as usize);
         let released = self.crush();
         let s = self.stats;
         if energy {
@@ -382,8 +418,7 @@ impl Simulation {
         self.books.friction += s.friction;
         self.books.rolling += s.rolling;
         if s.contacts > 0 {
-            let id = self.particles.id[s.max_overlap_particle] as usize;
-            self.guards.overlap(s.max_overlap, id, at)?;
+            self.guards.overlap(s.max_overlap, overlap_id, at)?;
         }
         if self.step.is_multiple_of(ENERGY_CHECK_EVERY) {
             let e = self.energy_report();
@@ -424,6 +459,9 @@ impl Simulation {
         if picked.is_empty() {
             return 0.0;
         }
+        if cr.splits() {
+            return self.crush_split(&picked);
+        }
         let n = self.particles.len();
         let mut marked = vec![false; n];
         for &i in &picked {
@@ -450,6 +488,84 @@ impl Simulation {
             pr.correct_reaction(old_body.0 + new_body.0, old_body.1 + new_body.1);
         }
         before - after
+    }
+
+    /// [`Self::crush`] where grains split into fragments (new particles):
+    /// the old contacts of the `picked` grains are taken off the forces,
+    /// the grains split, the lists are rebuilt (the new siblings left out)
+    /// and the contacts of the fragments added, found again by id.
+    fn crush_split(&mut self, picked: &[usize]) -> f64 {
+        let n = self.particles.len();
+        let mut marked = vec![false; n];
+        for &i in picked {
+            marked[i] = true;
+        }
+        let (mut df, mut dt) = (vec![V3::zeros(); n], vec![V3::zeros(); n]);
+        let (before, old_body, old_step) = self.marked_contacts(&marked, -1.0, &mut df, &mut dt);
+        let axes = self.loading_axes(picked);
+        let p = &mut self.particles;
+        for k in 0..n {
+            p.force[k] += df[k];
+            p.torque[k] += dt[k];
+        }
+        let crushed: Vec<u32> = picked.iter().map(|&i| p.id[i]).collect();
+        let spin = match &mut self.crushing {
+            Some(cr) => cr.apply(p, picked, &axes),
+            None => 0.0,
+        };
+        self.rebuild();
+        // The crushed grains' ids are now their first fragments'; the
+        // second fragments have the ids from `n` up.
+        let p = &self.particles;
+        let mut is_crushed = vec![false; n];
+        for &id in &crushed {
+            is_crushed[id as usize] = true;
+        }
+        let marked: Vec<bool> =
+            p.id.iter()
+                .map(|&id| id as usize >= n || is_crushed[id as usize])
+                .collect();
+        let m = p.len();
+        let (mut df, mut dt) = (vec![V3::zeros(); m], vec![V3::zeros(); m]);
+        let (after, new_body, new_step) = self.marked_contacts(&marked, 1.0, &mut df, &mut dt);
+        self.books.crushing += before - after + spin;
+        self.books.damping += 0.5 * (new_step.damping - old_step.damping);
+        let p = &mut self.particles;
+        for k in 0..m {
+            p.force[k] += df[k];
+            p.torque[k] += dt[k];
+        }
+        if let Some(pr) = &mut self.projectile {
+            pr.correct_reaction(old_body.0 + new_body.0, old_body.1 + new_body.1);
+        }
+        before - after
+    }
+
+    /// The unit loading axis of each `picked` grain: the direction of its
+    /// largest contact force this step, with grains or the projectile
+    /// ([`crate::crushing::axis`]).
+    fn loading_axes(&self, picked: &[usize]) -> Vec<V3> {
+        use crate::crushing::axis;
+        picked
+            .iter()
+            .map(|&i| {
+                let grains = self
+                    .classes
+                    .iter()
+                    .filter_map(|c| axis::largest_contact(c.lists(), i));
+                let body = self.projectile.as_ref().and_then(|pr| pr.contact_force(i));
+                axis::unit_axis(grains.chain(body))
+            })
+            .collect()
+    }
+
+    /// Releases the sibling fragments now apart ([`crate::crushing::siblings`]);
+    /// true if any was (the lists must be filtered again).
+    fn release_siblings(&mut self) -> bool {
+        match &mut self.crushing {
+            Some(c) if !c.siblings().is_empty() => c.siblings_mut().prune(&self.particles),
+            _ => false,
+        }
     }
 
     /// Every contact of a `marked` particle at the current state: their
@@ -492,6 +608,12 @@ impl Simulation {
         self.crushing.as_ref().map_or(0, |c| c.events())
     }
 
+    /// Sibling fragment pairs that may not interact yet (still overlapping,
+    /// never apart; see [`crate::crushing::siblings`]).
+    pub fn sibling_pairs(&self) -> usize {
+        self.crushing.as_ref().map_or(0, |c| c.siblings().len())
+    }
+
     /// Whether the scene has crushable grains.
     pub fn crushes(&self) -> bool {
         self.crushing.is_some()
@@ -529,6 +651,9 @@ impl Simulation {
         let keys = cells.keys(&p.position, &p.active);
         let order = cells.sort(&keys);
         p.permute(&order);
+        if let Some(c) = self.crushing.as_mut().filter(|c| c.splits()) {
+            c.siblings_mut().reindex(&self.particles.id);
+        }
         self.build_lists(&cells, &saved);
         self.refilter();
         self.at_rebuild.clone_from(&self.particles.position);
@@ -591,11 +716,16 @@ impl Simulation {
     /// Re-chooses every class's slots from the last rebuild's candidates at
     /// the current positions and radii ([`filter`]; bit-identical results).
     /// Also due after [`Self::build_lists`] once the positions are current.
+    /// Sibling fragments that still overlap are left out ([`Exclusions`]).
     fn refilter(&mut self) {
         let p = &self.particles;
         let margin = FILTER_SHARE * self.skin;
+        let exclude = self
+            .crushing
+            .as_ref()
+            .map_or_else(Exclusions::default, |c| c.siblings().exclusions(p.len()));
         for (c, all) in self.classes.iter_mut().zip(&self.candidates) {
-            let l = filter::refilter(c.lists(), all, (&p.position, &p.radius), margin);
+            let l = filter::refilter(c.lists(), all, (&p.position, &p.radius), margin, &exclude);
             c.set_lists(l);
         }
         self.since_filter = 0.0;

@@ -420,6 +420,7 @@ fn an_engine_checkpoint_keeps_the_crushed_grains() {
     let crushing = |threads| {
         let mut s = scene(threads, 2000);
         s.crushing.push(soilpen_core::scene::CrushingSpec {
+            fragments: soilpen_core::scene::FragmentModel::Lump,
             material: "sand".into(),
             strength: 1.0e6,
             radius_ratio: 0.5,

@@ -16,7 +16,11 @@
 //! that its partner's gather subtracts (`x − (+0) = x` exactly) or adds to
 //! a torque sum that started from +0 and so is never −0 (`x + (+0) = x`),
 //! and books nothing once its history is zero.
+//!
+//! The pairs of an [`Exclusions`] list (overlapping sibling fragments) are
+//! left out whatever their distance; they never have a history.
 
+use super::exclusion::Exclusions;
 use super::verlet::{build_reverse, ContactBlock, ContactLists};
 use crate::contact::V3;
 use rayon::prelude::*;
@@ -51,19 +55,20 @@ impl Candidates {
 
 /// `lists` re-chosen from `all` (the same rebuild's candidates) at
 /// `position`/`radius`: the candidates within `margin` of touching and those
-/// with a history in `lists`, whose histories move along; wall slots as
-/// they are.
+/// with a history in `lists`, whose histories move along, less the pairs
+/// `exclude` lists; wall slots as they are.
 pub fn refilter(
     lists: &ContactLists,
     all: &Candidates,
     (position, radius): (&[V3], &[f64]),
     margin: f64,
+    exclude: &Exclusions,
 ) -> ContactLists {
     let blocks: Vec<ContactBlock> = lists
         .blocks
         .par_iter()
         .zip(all.blocks.par_iter())
-        .map(|(blk, cand)| filter_block(blk, cand, lists, (position, radius), margin))
+        .map(|(blk, cand)| filter_block(blk, cand, lists, (position, radius), margin, exclude))
         .collect();
     let stride = lists.layout.stride();
     let mut out = ContactLists {
@@ -88,6 +93,7 @@ fn filter_block(
     lists: &ContactLists,
     (position, radius): (&[V3], &[f64]),
     margin: f64,
+    exclude: &Exclusions,
 ) -> ContactBlock {
     let lay = lists.layout;
     let mut new = ContactBlock {
@@ -129,7 +135,8 @@ fn filter_block(
             let history = ht != zero || hr != zero || hm != zero || hn != 0.0;
             let ju = j as usize;
             let cut = ri + radius[ju] + margin;
-            if history || (xi - position[ju]).norm_squared() < cut * cut {
+            let near = history || (xi - position[ju]).norm_squared() < cut * cut;
+            if near && !exclude.excludes(i, ju) {
                 new.partner.push(j);
                 if lay.tangential {
                     new.hist_t.push(ht);

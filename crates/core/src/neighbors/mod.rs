@@ -10,6 +10,7 @@
 //! kernel runs on a tighter choice of those candidates ([`filter`]).
 
 pub mod cell_list;
+pub mod exclusion;
 pub mod filter;
 pub mod verlet;
 

@@ -718,6 +718,18 @@ impl ProjectileCoupling {
         }
     }
 
+    /// This step's contact force on internal particle `i` from the
+    /// projectile, with its magnitude, if they touch.
+    pub fn contact_force(&self, i: usize) -> Option<(f64, V3)> {
+        let c = &self.state.candidates;
+        let k = c.partition_point(|c| (c.index as usize) < i);
+        if c.get(k)?.index as usize != i {
+            return None;
+        }
+        let f = self.slots.get(k)?.contact.as_ref()?.force;
+        Some((f.norm(), f))
+    }
+
     /// The projectile's contacts with the `marked` particles at the current
     /// state: their forces and torques times `acc.sign` into `acc`, and their
     /// stored spring energy (see `ProjectileClass::marked_contacts`).

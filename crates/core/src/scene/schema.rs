@@ -361,8 +361,14 @@ pub struct CrushingSpec {
     /// largest contact force exceeds σ_c d² (the single-particle crushing
     /// stress F/d² of Jaeger 1967).
     pub strength: f64,
+    /// What a crushed grain becomes: `"lump"` (one smaller, denser grain
+    /// of the same mass) or `"split"` (two fragments of the grain's
+    /// density). Default `"lump"`.
+    #[serde(default, skip_serializing_if = "FragmentModel::is_lump")]
+    pub fragments: FragmentModel,
     /// Radius of a crushed grain over its radius before (0 < ratio < 1;
-    /// mass and velocity kept). Default 0.5.
+    /// mass and velocity kept), with `fragments = "lump"` (`"split"` fixes
+    /// it at 2^(-1/3) and does not read it). Default 0.5.
     #[serde(default = "default_crush_ratio")]
     pub radius_ratio: f64,
     /// No grain crushes below this fraction of the smallest initial radius
@@ -370,6 +376,25 @@ pub struct CrushingSpec {
     /// Default 0.25.
     #[serde(default = "default_crush_floor")]
     pub min_radius_ratio: f64,
+}
+
+/// `crushing.fragments`: what a crushed grain becomes (see [`crate::crushing`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FragmentModel {
+    /// One grain of the same mass at `radius_ratio` × the radius (denser).
+    #[default]
+    Lump,
+    /// Two fragments of half the mass at 2^(-1/3) × the radius (the grain's
+    /// density), inside the grain's sphere along its loading axis.
+    Split,
+}
+
+impl FragmentModel {
+    /// Whether this is the default, [`FragmentModel::Lump`].
+    pub fn is_lump(&self) -> bool {
+        *self == FragmentModel::Lump
+    }
 }
 
 fn default_crush_ratio() -> f64 {

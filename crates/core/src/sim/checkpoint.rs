@@ -33,7 +33,13 @@ impl Simulation {
     /// (each evolving component needs its own state capture).
     pub fn checkpoint_support(&self) -> Result<(), CheckpointError> {
         // Every component has its capture: the particles, the rigid
-        // projectile, the deformable one and its coupling to particles.
+        // projectile, the deformable one and its coupling to particles —
+        // but not a particle count that grows (grains split into fragments).
+        if self.crushing.as_ref().is_some_and(|c| c.splits()) {
+            return Err(CheckpointError::Unsupported(
+                "[[crushing]] with fragments = \"split\" (the particle count grows)".into(),
+            ));
+        }
         Ok(())
     }
 
