@@ -6,6 +6,7 @@ use crate::run_cmd::load_scene;
 use soilpen_core::bed::{self, BedReport, BedStatus};
 use soilpen_core::output::formulas::{FormulaImpact, FormulasPlan};
 use soilpen_core::output::runner::surface_of;
+use soilpen_core::scene::FragmentModel;
 use soilpen_core::{EngineError, Simulation};
 use std::path::Path;
 use std::path::PathBuf;
@@ -84,9 +85,13 @@ pub fn run(args: &CheckArgs) -> Result<(), String> {
         );
     }
     for c in &scene.crushing {
+        let into = match c.fragments {
+            FragmentModel::Lump => format!("radius × {}", c.radius_ratio),
+            FragmentModel::Split => "two fragments of radius × 0.794, its density".to_string(),
+        };
         println!(
-            "crushing             {}: a grain of diameter d crushes above {:.3e} Pa × d² (radius × {}, down to {} × its smallest)",
-            c.material, c.strength, c.radius_ratio, c.min_radius_ratio
+            "crushing             {}: a grain of diameter d crushes above {:.3e} Pa × d² ({into}, down to {} × its smallest)",
+            c.material, c.strength, c.min_radius_ratio
         );
     }
     println!("steps                {steps:.0}");
