@@ -53,10 +53,18 @@
 //! moments of inertia lose (booked in `crushing`; angular momentum about
 //! the parent's centre is not kept exactly). The siblings overlap each
 //! other by `1.18 r` and do not interact until they have been apart once
-//! ([`siblings`]). A fragment splits again while its own fragments stay at
-//! or above the floor. The fragments are denser than nothing: at the
-//! grain's density they are smaller, so the automatic step is sized for the
-//! smallest fragment the floor allows ([`Crushing::smallest_fragments`]).
+//! ([`siblings`]). The first fragment keeps the grain's slot, id and
+//! contact histories; the second is appended with the next id, and the
+//! neighbour lists are rebuilt after a step that split grains. A fragment
+//! splits again while its own fragments stay at or above the floor. Unlike
+//! a lumped grain a fragment is not denser, only smaller, so its contact
+//! and Rayleigh times are shorter: the automatic step is sized for the
+//! smallest fragment the floor allows
+//! ([`Crushing::with_smallest_fragments`]). The descendants of a grain all
+//! lie inside its first sphere and fill its volume, so they overlap one
+//! another until the bulk pushes them apart (docs/koyanagi.md, "Fragments
+//! as particles"). Checkpoints of such runs are refused (the particle count
+//! grows).
 
 use crate::contact::V3;
 use crate::materials::MaterialTable;

@@ -244,6 +244,9 @@ fn splits_are_bit_identical_on_one_and_two_threads() {
     assert_eq!(one.angular_velocities(), two.angular_velocities());
     assert_eq!(one.radii(), two.radii());
     assert_eq!(one.energy(), two.energy());
+    // A growing particle count has no checkpoint capture yet: refused.
+    let err = one.checkpoint().expect_err("refused");
+    assert!(err.to_string().contains("fragments = \"split\""), "{err}");
 }
 
 #[test]
