@@ -87,7 +87,10 @@ pub fn run(args: &CheckArgs) -> Result<(), String> {
     for c in &scene.crushing {
         let into = match c.fragments {
             FragmentModel::Lump => format!("radius × {}", c.radius_ratio),
-            FragmentModel::Split => "two fragments of radius × 0.794, its density".to_string(),
+            FragmentModel::Split => format!(
+                "two fragments of radius × {:.3}, its density",
+                soilpen_core::crushing::FRAGMENT_RATIO
+            ),
         };
         println!(
             "crushing             {}: a grain of diameter d crushes above {:.3e} Pa × d² ({into}, down to {} × its smallest)",

@@ -52,7 +52,7 @@
 //! changes by `m |ω × (r − r_f) e|² / 2` minus the spin energy the smaller
 //! moments of inertia lose (booked in `crushing`; angular momentum about
 //! the parent's centre is not kept exactly). The siblings overlap each
-//! other by `1.18 r` and do not interact until they have been apart once
+//! other by `1.17 r` and do not interact until they have been apart once
 //! ([`siblings`]). The first fragment keeps the grain's slot, id and
 //! contact histories; the second is appended with the next id, and the
 //! neighbour lists are rebuilt after a step that split grains. A fragment
@@ -195,6 +195,9 @@ impl Crushing {
                 m as u32,
             );
             what.push(format!("{} fragments down to R = {r:.3e} m", mat.name));
+        }
+        if what.is_empty() {
+            return None;
         }
         let why = format!(
             "sized for the smallest crushing fragments ({})",

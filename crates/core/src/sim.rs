@@ -369,10 +369,10 @@ impl Simulation {
         let mut need_rebuild = self.remove_outside(at)?;
         need_rebuild |= d.max_since_rebuild > 0.5 * self.skin;
         // Sibling fragments apart for the first time become a contact pair.
-        let released = self.release_siblings();
+        let siblings_released = self.release_siblings();
         if need_rebuild {
             self.rebuild();
-        } else if released
+        } else if siblings_released
             || self.since_filter > 0.5 * FILTER_SHARE * self.skin
             || self.since_filter.is_nan()
         {

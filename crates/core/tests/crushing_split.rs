@@ -244,6 +244,16 @@ fn splits_are_bit_identical_on_one_and_two_threads() {
     assert_eq!(one.angular_velocities(), two.angular_velocities());
     assert_eq!(one.radii(), two.radii());
     assert_eq!(one.energy(), two.energy());
+    // The books close with hundreds of splits, the projectile's reaction
+    // and the damping corrections included: the balance stays at the
+    // integration error of the damped, frictional bed (measured: 9.0e-5 of
+    // the sphere's 6.6 J with splits, 8.5e-5 with the lump model on the same
+    // bed). 1e-3 leaves room for step-size effects, not for a lost or
+    // doubled term: the crushing book of one split is itself ~1e-3 of it.
+    let e = one.energy();
+    let input = 0.5 * 7850.0 * (4.0 / 3.0) * std::f64::consts::PI * 1e-6 * 400.0;
+    println!("balance {:e} J of {input:e} J", e.balance);
+    assert!(e.balance.abs() < 1e-3 * input, "{e:?}");
     // A growing particle count has no checkpoint capture yet: refused.
     let err = one.checkpoint().expect_err("refused");
     assert!(err.to_string().contains("fragments = \"split\""), "{err}");

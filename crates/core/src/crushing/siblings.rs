@@ -1,5 +1,5 @@
 //! The sibling fragments of split grains that still overlap and have never
-//! been apart: they must not interact (their overlap, 1.18 × the parent's
+//! been apart: they must not interact (their overlap, 1.17 × the parent's
 //! radius, is the parent's own volume, not a contact).
 //!
 //! Pairs are kept by stable particle ids (input order), so they survive the

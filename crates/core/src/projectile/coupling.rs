@@ -613,6 +613,8 @@ impl ProjectileCoupling {
 
     fn rebuild_candidates(&mut self, p: &ParticleStore) {
         let saved = self.state.history();
+        // The slots index the old candidates: none may be read against the new.
+        self.slots.clear();
         let x = self.state.body.position;
         let reach = self.shape.bounding_radius() + 1.5 * self.skin;
         let mut cands: Vec<Candidate> = (0..p.len())
