@@ -272,6 +272,9 @@ impl Simulation {
         if let Some(w) = s.time_step.warning.clone() {
             s.guards.note("time step", w);
         }
+        if let Some(w) = split_step_warning(scene) {
+            s.guards.note("split step", w);
+        }
         let pool = s.pool.clone();
         pool.install(|| {
             s.rebuild();
@@ -1061,6 +1064,28 @@ impl Simulation {
 /// One kernel per distinct law class; `class_of[a*n+b]` says which a pair uses.
 /// The kernel's view of the particles `p` (predicted velocities for the
 /// laws, half-step ones for the spring increments) and the `walls`.
+/// A warning for split crushing finer than three generations at an automatic
+/// step above `dt_safety = 0.1`: the fragments of one grain stay a clump of
+/// overlapping spheres, stiffer than the step's coordination assumes (the
+/// Koyanagi column at `min_radius_ratio` 0.25 and 0.2 booked 3–6 % drift;
+/// 0.1 closed the books, docs/koyanagi.md "Fragments as particles").
+fn split_step_warning(scene: &Scene) -> Option<String> {
+    let sim = &scene.simulation;
+    let auto = matches!(sim.dt, crate::scene::TimeStepSpec::Auto);
+    let k = scene.crushing.iter().position(|c| {
+        c.fragments == crate::scene::FragmentModel::Split && c.min_radius_ratio < 0.5
+    })?;
+    (auto && sim.dt_safety > 0.1).then(|| {
+        format!(
+            "crushing[{k}]: fragments = \"split\" with min_radius_ratio = {} (< 0.5) at \
+             simulation.dt_safety = {}: clumps of overlapping fragments are stiffer than \
+             the automatic step assumes and the energy books may drift by percents; \
+             dt_safety = 0.1 closed them in docs/koyanagi.md (\"Fragments as particles\")",
+            scene.crushing[k].min_radius_ratio, sim.dt_safety
+        )
+    })
+}
+
 fn kernel_state<'a>(
     p: &'a ParticleStore,
     walls: &'a Walls,

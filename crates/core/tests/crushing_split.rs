@@ -299,3 +299,26 @@ fn a_bad_fragments_value_is_refused_with_the_key() {
     assert!(msg.contains("crushing[0].fragments"), "{msg}");
     assert!(msg.contains("lump") && msg.contains("split"), "{msg}");
 }
+
+#[test]
+fn a_fine_split_floor_at_a_coarse_auto_step_is_warned_about() {
+    // More than three generations (floor < 0.5) at dt_safety above 0.1: the
+    // configuration whose books drifted in docs/koyanagi.md.
+    let at = |floor: f64, safety: f64| {
+        let text = collision(&split_rule(weak(), floor), (0.0, 1.0), 0.0)
+            .replace("dt_safety = 0.05", &format!("dt_safety = {safety:?}"));
+        assemble(&text).warnings().to_vec()
+    };
+    let warned = at(0.25, 0.2);
+    let note = warned.iter().find(|w| w.contains("crushing[0]"));
+    assert!(
+        note.is_some_and(|w| w.contains("min_radius_ratio") && w.contains("dt_safety")),
+        "{warned:?}"
+    );
+    for quiet in [at(0.5, 0.2), at(0.25, 0.1)] {
+        assert!(
+            !quiet.iter().any(|w| w.contains("crushing[0]")),
+            "{quiet:?}"
+        );
+    }
+}
