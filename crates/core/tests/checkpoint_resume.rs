@@ -48,18 +48,7 @@ checkpoint_interval = 3.0e-4
 fn scene(threads: usize, grains: usize) -> Scene {
     let mut s = scene_from(&scene_text());
     s.simulation.threads = threads;
-    fill_lattice(
-        &mut s,
-        "sand",
-        1e-3,
-        2.1e-3,
-        [0.0; 3],
-        [0.03, 0.03, 0.03],
-        1e-4,
-        0.5,
-        grains,
-        11,
-    );
+    fill_jostled_box(&mut s, grains);
     s
 }
 

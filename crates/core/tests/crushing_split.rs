@@ -210,18 +210,7 @@ fn jostled_bed(threads: usize) -> Simulation {
         + &rigid_sphere("steel", 0.01, [0.015, 0.015, 0.0225], [0.0, 0.0, -20.0]);
     let mut s = scene_from(&text);
     s.simulation.guards.overlap_abort = 0.9;
-    fill_lattice(
-        &mut s,
-        "sand",
-        1e-3,
-        2.1e-3,
-        [0.0; 3],
-        [0.03, 0.03, 0.03],
-        1e-4,
-        0.5,
-        1500,
-        11,
-    );
+    fill_jostled_box(&mut s, 1500);
     let mut sim = Simulation::new(&s, Path::new(".")).expect("assembles");
     sim.run().expect("runs");
     sim

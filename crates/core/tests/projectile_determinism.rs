@@ -39,18 +39,7 @@ angular_velocity = [0.0, 0.0, 500.0]
 fn run(threads: usize) -> Run {
     let mut s = scene_from(&scene_text());
     s.simulation.threads = threads;
-    fill_lattice(
-        &mut s,
-        "sand",
-        1e-3,
-        2.1e-3,
-        [0.0; 3],
-        [0.03, 0.03, 0.03],
-        1e-4,
-        0.5,
-        2000,
-        11,
-    );
+    fill_jostled_box(&mut s, 2000);
     let mut sim = Simulation::new(&s, std::path::Path::new(".")).unwrap();
     sim.set_trajectory_interval(1e-5).unwrap();
     assert_eq!(sim.threads(), threads);

@@ -137,6 +137,26 @@ impl Lcg {
     }
 }
 
+/// Up to `grains` sand grains of 1 mm on a jittered lattice (spacing 2.1 mm,
+/// jitter 0.1 mm, speeds up to 0.5 m/s, seed 11) filling the 3 cm box of
+/// `rolling_sand_in_steel_box`: the jostled bed of the determinism,
+/// checkpoint and crushing tests.
+#[allow(dead_code)]
+pub fn fill_jostled_box(s: &mut Scene, grains: usize) {
+    fill_lattice(
+        s,
+        "sand",
+        1e-3,
+        2.1e-3,
+        [0.0; 3],
+        [0.03, 0.03, 0.03],
+        1e-4,
+        0.5,
+        grains,
+        11,
+    );
+}
+
 /// Adds particles of radius `r` on a cubic lattice of spacing `a` filling
 /// `[lo, hi]`, jittered by `jitter`, with random velocities of size ≤ `v`.
 #[allow(clippy::too_many_arguments)]
