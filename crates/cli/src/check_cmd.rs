@@ -86,7 +86,7 @@ pub fn run(args: &CheckArgs) -> Result<(), String> {
     }
     for c in &scene.crushing {
         let into = match c.fragments {
-            FragmentModel::Lump => format!("radius × {}", c.radius_ratio),
+            FragmentModel::Lump => format!("radius × {}", c.lump_ratio()),
             FragmentModel::Split => format!(
                 "two fragments of radius × {:.3}, its density",
                 soilpen_core::crushing::FRAGMENT_RATIO

@@ -133,7 +133,7 @@ impl Crushing {
                 ratio: if split {
                     FRAGMENT_RATIO
                 } else {
-                    s.radius_ratio
+                    s.lump_ratio()
                 },
                 floor: s.min_radius_ratio * r_min,
                 split,

@@ -412,7 +412,7 @@ fn an_engine_checkpoint_keeps_the_crushed_grains() {
             fragments: soilpen_core::scene::FragmentModel::Lump,
             material: "sand".into(),
             strength: 1.0e6,
-            radius_ratio: 0.5,
+            radius_ratio: Some(0.5),
             min_radius_ratio: 0.25,
         });
         // Crushed grains (mass kept at half the radius) are squeezed past

@@ -287,6 +287,16 @@ fn a_bad_fragments_value_is_refused_with_the_key() {
     let msg = err.to_string();
     assert!(msg.contains("crushing[0].fragments"), "{msg}");
     assert!(msg.contains("lump") && msg.contains("split"), "{msg}");
+    // `radius_ratio` belongs to the lump model: with split it is refused,
+    // not silently ignored.
+    let ratio = good.replace(
+        "fragments = \"split\"",
+        "fragments = \"split\"\nradius_ratio = 0.7",
+    );
+    let err = Scene::from_toml_str(&ratio, None).expect_err("refused");
+    let msg = err.to_string();
+    assert!(msg.contains("crushing[0].radius_ratio"), "{msg}");
+    assert!(msg.contains("not read with fragments = \"split\""), "{msg}");
 }
 
 #[test]

@@ -367,10 +367,11 @@ pub struct CrushingSpec {
     #[serde(default, skip_serializing_if = "FragmentModel::is_lump")]
     pub fragments: FragmentModel,
     /// Radius of a crushed grain over its radius before (0 < ratio < 1;
-    /// mass and velocity kept), with `fragments = "lump"` (`"split"` fixes
-    /// it at 2^(-1/3) and does not read it). Default 0.5.
-    #[serde(default = "default_crush_ratio")]
-    pub radius_ratio: f64,
+    /// mass and velocity kept), with `fragments = "lump"` only (`"split"`
+    /// fixes it at 2^(-1/3) and refuses the key). Default
+    /// ([`CrushingSpec::lump_ratio`]) 0.5.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius_ratio: Option<f64>,
     /// No grain crushes below this fraction of the smallest initial radius
     /// of its material (0 < ratio ≤ 1): the finest fragment represented.
     /// Default 0.25.
@@ -397,8 +398,11 @@ impl FragmentModel {
     }
 }
 
-fn default_crush_ratio() -> f64 {
-    0.5
+impl CrushingSpec {
+    /// The lump model's radius ratio: `radius_ratio`, or 0.5 if not given.
+    pub fn lump_ratio(&self) -> f64 {
+        self.radius_ratio.unwrap_or(0.5)
+    }
 }
 
 fn default_crush_floor() -> f64 {

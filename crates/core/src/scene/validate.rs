@@ -103,16 +103,22 @@ impl Scene {
                 || format!("\"{}\" has a [[crushing]] entry already", c.material),
             )?;
             positive(&k("strength"), c.strength, "Pa")?;
-            ensure(
-                c.radius_ratio.is_finite() && c.radius_ratio > 0.0 && c.radius_ratio < 1.0,
-                || k("radius_ratio"),
-                || {
-                    format!(
-                        "{} is not valid; expected 0 < radius_ratio < 1",
-                        c.radius_ratio
-                    )
-                },
-            )?;
+            if let Some(r) = c.radius_ratio {
+                ensure(
+                    c.fragments != FragmentModel::Split,
+                    || k("radius_ratio"),
+                    || {
+                        "is not read with fragments = \"split\" (the fragments' radius is \
+                         fixed at 2^(-1/3) of the grain's); remove it, or use fragments = \"lump\""
+                            .to_string()
+                    },
+                )?;
+                ensure(
+                    r.is_finite() && r > 0.0 && r < 1.0,
+                    || k("radius_ratio"),
+                    || format!("{r} is not valid; expected 0 < radius_ratio < 1"),
+                )?;
+            }
             ensure(
                 c.min_radius_ratio.is_finite()
                     && c.min_radius_ratio > 0.0
