@@ -66,14 +66,31 @@ impl ParticleStore {
         material: u32,
     ) {
         let mass = density * 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3);
+        let (x, v, w) = (position.into(), velocity.into(), angular_velocity.into());
+        self.append((x, x), (v, v), (w, w), (radius, mass), (material, true));
+    }
+
+    /// Appends one particle to every per-particle array (the one place that
+    /// lists them), with the next id and no force: position and initial
+    /// position, velocity and predicted velocity, spin and predicted spin,
+    /// radius and mass (its inverse and that sphere's inverse moment of
+    /// inertia follow), material and whether it is active.
+    fn append(
+        &mut self,
+        (x, x0): (Vector3<f64>, Vector3<f64>),
+        (v, v_pred): (Vector3<f64>, Vector3<f64>),
+        (w, w_pred): (Vector3<f64>, Vector3<f64>),
+        (radius, mass): (f64, f64),
+        (material, active): (u32, bool),
+    ) {
         let inertia = sphere_inertia(mass, radius);
         self.id.push(self.position.len() as u32);
-        self.position.push(position.into());
-        self.initial_position.push(position.into());
-        self.velocity.push(velocity.into());
-        self.velocity_pred.push(velocity.into());
-        self.angular_velocity_pred.push(angular_velocity.into());
-        self.angular_velocity.push(angular_velocity.into());
+        self.position.push(x);
+        self.initial_position.push(x0);
+        self.velocity.push(v);
+        self.velocity_pred.push(v_pred);
+        self.angular_velocity_pred.push(w_pred);
+        self.angular_velocity.push(w);
         self.force.push(Vector3::zeros());
         self.torque.push(Vector3::zeros());
         self.radius.push(radius);
@@ -81,7 +98,7 @@ impl ParticleStore {
         self.inv_mass.push(1.0 / mass);
         self.inv_inertia.push(1.0 / inertia);
         self.material.push(material);
-        self.active.push(true);
+        self.active.push(active);
     }
 
     /// Gives particle `i` the radius `radius` at its mass (a crushed grain),
@@ -110,22 +127,14 @@ impl ParticleStore {
         let u = self.angular_velocity[i].cross(&offset);
         let u_pred = self.angular_velocity_pred[i].cross(&offset);
         let (v, v_pred) = (self.velocity[i], self.velocity_pred[i]);
-        self.id.push(k as u32);
-        self.position.push(x - offset);
-        self.initial_position.push(x0 - offset);
-        self.velocity.push(v - u);
-        self.velocity_pred.push(v_pred - u_pred);
-        self.angular_velocity_pred
-            .push(self.angular_velocity_pred[i]);
-        self.angular_velocity.push(self.angular_velocity[i]);
-        self.force.push(Vector3::zeros());
-        self.torque.push(Vector3::zeros());
-        self.radius.push(radius);
-        self.mass.push(mass);
-        self.inv_mass.push(1.0 / mass);
-        self.inv_inertia.push(1.0 / inertia);
-        self.material.push(self.material[i]);
-        self.active.push(self.active[i]);
+        let (w, w_pred) = (self.angular_velocity[i], self.angular_velocity_pred[i]);
+        self.append(
+            (x - offset, x0 - offset),
+            (v - u, v_pred - u_pred),
+            (w, w_pred),
+            (radius, mass),
+            (self.material[i], self.active[i]),
+        );
         self.position[i] = x + offset;
         self.initial_position[i] = x0 + offset;
         self.velocity[i] = v + u;
