@@ -207,7 +207,7 @@ impl Simulation {
         let stiff = projectile.as_ref().map_or(Vec::new(), |p| {
             p.stiff_contacts(dt_particles, &table, overlap_cap)
         });
-        let mut time_step = timestep::choose_with(
+        let chosen = timestep::choose_with(
             sim.dt,
             sim.dt_safety,
             dt_particles,
@@ -217,26 +217,8 @@ impl Simulation {
             reach,
             &stiff,
             overlap_cap,
-        )
-        .map_err(|e| match (e, &sized) {
-            (
-                EngineError::TimeStepTooLarge {
-                    given,
-                    limit,
-                    reason,
-                },
-                Some((_, why)),
-            ) => EngineError::TimeStepTooLarge {
-                given,
-                limit,
-                reason: format!("{reason}; {why}"),
-            },
-            (e, _) => e,
-        })?;
-        if let Some((_, why)) = sized {
-            time_step.reason = format!("{}; {why}", time_step.reason);
-            time_step.limit_reason = format!("{}; {why}", time_step.limit_reason);
-        }
+        );
+        let time_step = with_fragment_note(chosen, sized.as_ref().map(|(_, why)| why.as_str()))?;
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(sim.threads)
             .build()
@@ -466,31 +448,42 @@ impl Simulation {
             return self.crush_split(&picked);
         }
         let n = self.particles.len();
-        let mut marked = vec![false; n];
-        for &i in &picked {
-            marked[i] = true;
-        }
+        let marked = marks(n, &picked);
         let (mut df, mut dt) = (vec![V3::zeros(); n], vec![V3::zeros(); n]);
-        let (before, old_body, old_step) = self.marked_contacts(&marked, -1.0, &mut df, &mut dt);
+        let old = self.marked_contacts(&marked, -1.0, &mut df, &mut dt);
         let spin = match &mut self.crushing {
             Some(cr) => cr.shrink(&mut self.particles, &picked),
             None => 0.0,
         };
-        let (after, new_body, new_step) = self.marked_contacts(&marked, 1.0, &mut df, &mut dt);
+        let new = self.marked_contacts(&marked, 1.0, &mut df, &mut dt);
+        self.add_to_forces(&df, &dt);
+        self.book_crush(old, new, spin)
+    }
+
+    /// Books a crush from its marked contacts before (`old`) and after
+    /// (`new`) the change ([`Self::marked_contacts`]) and the spin energy
+    /// lost, `spin`; corrects the projectile's reaction by their shares.
+    /// Returns the stored energy released.
+    fn book_crush(&mut self, old: MarkedContacts, new: MarkedContacts, spin: f64) -> f64 {
+        let ((before, old_body, old_step), (after, new_body, new_step)) = (old, new);
         self.books.crushing += before - after + spin;
         // This step's books charged the old contacts' dissipation (all but
         // their normal elastic work) for a whole step centred here; they act
         // for its first half only, the new contacts for the second.
         self.books.damping += 0.5 * (new_step.damping - old_step.damping);
-        let p = &mut self.particles;
-        for k in 0..n {
-            p.force[k] += df[k];
-            p.torque[k] += dt[k];
-        }
         if let Some(pr) = &mut self.projectile {
             pr.correct_reaction(old_body.0 + new_body.0, old_body.1 + new_body.1);
         }
         before - after
+    }
+
+    /// Adds `df` and `dt` to the particles' forces and torques.
+    fn add_to_forces(&mut self, df: &[V3], dt: &[V3]) {
+        let p = &mut self.particles;
+        for (k, (f, t)) in df.iter().zip(dt).enumerate() {
+            p.force[k] += f;
+            p.torque[k] += t;
+        }
     }
 
     /// [`Self::crush`] where grains split into fragments (new particles):
@@ -499,18 +492,12 @@ impl Simulation {
     /// and the contacts of the fragments added, found again by id.
     fn crush_split(&mut self, picked: &[usize]) -> f64 {
         let n = self.particles.len();
-        let mut marked = vec![false; n];
-        for &i in picked {
-            marked[i] = true;
-        }
+        let marked = marks(n, picked);
         let (mut df, mut dt) = (vec![V3::zeros(); n], vec![V3::zeros(); n]);
-        let (before, old_body, old_step) = self.marked_contacts(&marked, -1.0, &mut df, &mut dt);
+        let old = self.marked_contacts(&marked, -1.0, &mut df, &mut dt);
         let axes = self.loading_axes(picked);
+        self.add_to_forces(&df, &dt);
         let p = &mut self.particles;
-        for k in 0..n {
-            p.force[k] += df[k];
-            p.torque[k] += dt[k];
-        }
         let crushed: Vec<u32> = picked.iter().map(|&i| p.id[i]).collect();
         let spin = match &mut self.crushing {
             Some(cr) => cr.apply(p, picked, &axes),
@@ -530,18 +517,9 @@ impl Simulation {
                 .collect();
         let m = p.len();
         let (mut df, mut dt) = (vec![V3::zeros(); m], vec![V3::zeros(); m]);
-        let (after, new_body, new_step) = self.marked_contacts(&marked, 1.0, &mut df, &mut dt);
-        self.books.crushing += before - after + spin;
-        self.books.damping += 0.5 * (new_step.damping - old_step.damping);
-        let p = &mut self.particles;
-        for k in 0..m {
-            p.force[k] += df[k];
-            p.torque[k] += dt[k];
-        }
-        if let Some(pr) = &mut self.projectile {
-            pr.correct_reaction(old_body.0 + new_body.0, old_body.1 + new_body.1);
-        }
-        before - after
+        let new = self.marked_contacts(&marked, 1.0, &mut df, &mut dt);
+        self.add_to_forces(&df, &dt);
+        self.book_crush(old, new, spin)
     }
 
     /// The unit loading axis of each `picked` grain: the direction of its
@@ -580,7 +558,7 @@ impl Simulation {
         sign: f64,
         force: &mut [V3],
         torque: &mut [V3],
-    ) -> (f64, (V3, V3), ContactStats) {
+    ) -> MarkedContacts {
         let p = &self.particles;
         let (n_materials, dt) = (self.table.materials.len(), self.time_step.dt);
         let st = kernel_state(p, &self.walls, n_materials, dt, true, false);
@@ -1084,6 +1062,48 @@ fn split_step_warning(scene: &Scene) -> Option<String> {
             scene.crushing[k].min_radius_ratio, sim.dt_safety
         )
     })
+}
+
+/// The chosen time step, or its refusal, with `why` (the step was sized on
+/// the smallest crushing fragments) added to every reason it gives.
+fn with_fragment_note(
+    chosen: Result<TimeStep, EngineError>,
+    why: Option<&str>,
+) -> Result<TimeStep, EngineError> {
+    let Some(why) = why else {
+        return chosen;
+    };
+    match chosen {
+        Ok(mut t) => {
+            t.reason = format!("{}; {why}", t.reason);
+            t.limit_reason = format!("{}; {why}", t.limit_reason);
+            Ok(t)
+        }
+        Err(EngineError::TimeStepTooLarge {
+            given,
+            limit,
+            reason,
+        }) => Err(EngineError::TimeStepTooLarge {
+            given,
+            limit,
+            reason: format!("{reason}; {why}"),
+        }),
+        Err(e) => Err(e),
+    }
+}
+
+/// What [`Simulation::marked_contacts`] returns: the stored energy of the
+/// marked particles' contacts, the projectile's share of their force and
+/// torque, and one step of their books.
+type MarkedContacts = (f64, (V3, V3), ContactStats);
+
+/// `marked[i]` set for the `picked` of `n` particles.
+fn marks(n: usize, picked: &[usize]) -> Vec<bool> {
+    let mut marked = vec![false; n];
+    for &i in picked {
+        marked[i] = true;
+    }
+    marked
 }
 
 fn kernel_state<'a>(
