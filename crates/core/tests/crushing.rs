@@ -7,17 +7,11 @@
 //! at the integration error of the same collision without crushing.
 
 mod common;
+use common::grain_pair::*;
 use common::*;
-use soilpen_core::contact::hertz_mindlin::hertz_impact;
 use soilpen_core::scene::Scene;
 use soilpen_core::Simulation;
 use std::path::Path;
-
-const R: f64 = 0.005;
-const V: f64 = 50.0;
-const E: f64 = 3.0e10;
-const NU: f64 = 0.3;
-const RHO: f64 = 2650.0;
 
 /// Two sand grains (r = 5 mm) meeting head on at ±50 m/s without gravity,
 /// elastic and frictionless unless `friction` is given, with a crushing rule
@@ -54,14 +48,6 @@ fn run(text: &str) -> Simulation {
     sim
 }
 
-/// Hertz's peak force of the head-on impact of the two grains.
-fn hertz_peak_force() -> f64 {
-    let e_star = E / (2.0 * (1.0 - NU * NU));
-    let m = RHO * 4.0 / 3.0 * std::f64::consts::PI * R.powi(3);
-    let (_, f_max, _) = hertz_impact(e_star, 0.5 * R, 0.5 * m, 2.0 * V);
-    f_max
-}
-
 #[test]
 fn a_grain_crushes_only_when_its_contact_force_passes_sigma_d_squared() {
     let f_max = hertz_peak_force();
@@ -75,22 +61,6 @@ fn a_grain_crushes_only_when_its_contact_force_passes_sigma_d_squared() {
     assert!(crushed.crush_events() >= 2, "{}", crushed.crush_events());
     let r = crushed.radii();
     assert!(r.iter().all(|&x| x < R), "{r:?}");
-}
-
-/// Total momentum of the particles.
-fn momentum(sim: &Simulation) -> [f64; 3] {
-    sim.velocities()
-        .iter()
-        .zip(sim.masses())
-        .fold([0.0; 3], |a, (v, m)| {
-            [a[0] + m * v[0], a[1] + m * v[1], a[2] + m * v[2]]
-        })
-}
-
-/// The input energy of the collision \[J\].
-fn input_energy() -> f64 {
-    let m = RHO * 4.0 / 3.0 * std::f64::consts::PI * R.powi(3);
-    2.0 * 0.5 * m * V * V
 }
 
 #[test]

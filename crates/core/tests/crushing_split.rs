@@ -10,17 +10,11 @@
 //! Hertz times ∝ radius at a fixed density for the step.
 
 mod common;
+use common::grain_pair::*;
 use common::*;
-use soilpen_core::contact::hertz_mindlin::hertz_impact;
 use soilpen_core::scene::Scene;
 use soilpen_core::{EngineError, Simulation};
 use std::path::Path;
-
-const R: f64 = 0.005;
-const V: f64 = 50.0;
-const E: f64 = 3.0e10;
-const NU: f64 = 0.3;
-const RHO: f64 = 2650.0;
 
 /// The crushing block of `sand` with fragments `"split"`.
 fn split_rule(strength: f64, floor: f64) -> String {
@@ -55,24 +49,7 @@ fn run(text: &str) -> Simulation {
 
 /// σ_c at which a grain crushes at 0.3 of the collision's Hertz peak force.
 fn weak() -> f64 {
-    let e_star = E / (2.0 * (1.0 - NU * NU));
-    let m = RHO * 4.0 / 3.0 * std::f64::consts::PI * R.powi(3);
-    let (_, f_max, _) = hertz_impact(e_star, 0.5 * R, 0.5 * m, 2.0 * V);
-    0.3 * f_max / (4.0 * R * R)
-}
-
-fn input_energy() -> f64 {
-    let m = RHO * 4.0 / 3.0 * std::f64::consts::PI * R.powi(3);
-    m * V * V
-}
-
-fn momentum(sim: &Simulation) -> [f64; 3] {
-    sim.velocities()
-        .iter()
-        .zip(sim.masses())
-        .fold([0.0; 3], |a, (v, m)| {
-            [a[0] + m * v[0], a[1] + m * v[1], a[2] + m * v[2]]
-        })
+    0.3 * hertz_peak_force() / (4.0 * R * R)
 }
 
 #[test]

@@ -2,6 +2,7 @@
 //! TOML fragments and impact histories.
 #![allow(dead_code)]
 
+pub mod grain_pair;
 mod scene_text;
 // Not every test target builds its scene from these fragments.
 #[allow(unused_imports)]
