@@ -31,8 +31,8 @@ pub enum FormulaError {
     #[error("unknown soil {0:?}: expected one of \"clay\", \"sand\", \"rock\"")]
     UnknownSoil(String),
     /// A model name that is not known.
-    #[error("unknown model {0:?}: expected one of {1}")]
-    UnknownModel(String, &'static str),
+    #[error("unknown model {0:?}: expected one of {known}", known = crate::MODEL_IDS.join(", "))]
+    UnknownModel(String),
     /// An argument that the chosen option needs was not given.
     #[error("{name} is required {context}")]
     MissingArgument {

@@ -49,7 +49,7 @@ pub use nose::NoseShape;
 pub use penetration::PenetrationModel;
 pub use petry::{petry, PetryParams};
 pub use poncelet::{poncelet, PonceletParams};
-pub use rows::{build_model, evaluate_row, nose_inputs, ModelInputs, Row, MODEL_IDS, MODEL_LIST};
+pub use rows::{build_model, evaluate_row, nose_inputs, ModelInputs, Row, MODEL_IDS};
 pub use schardin::{schardin, SchardinParams};
 pub use soils::{soil, Soil, SOILS};
 pub use young::{young, YoungParams, YoungVariant};

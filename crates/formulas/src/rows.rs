@@ -13,9 +13,6 @@ use crate::soils::Soil;
 use crate::young::YoungParams;
 use serde::Serialize;
 
-/// [`MODEL_IDS`] joined, for error messages.
-pub const MODEL_LIST: &str = "young, young_no_k, kar, petry, schardin, poncelet, cavity_expansion";
-
 /// Everything needed to build the models for one projectile in one soil.
 #[derive(Debug, Clone)]
 pub struct ModelInputs {
@@ -117,7 +114,7 @@ pub fn build_model(id: &str, soil: &Soil, inp: &ModelInputs) -> Result<Option<(M
             )),
             _ => None,
         },
-        other => return Err(FormulaError::UnknownModel(other.to_string(), MODEL_LIST)),
+        other => return Err(FormulaError::UnknownModel(other.to_string())),
     })
 }
 

@@ -57,7 +57,7 @@ impl Scene {
                     format!("formulas.models[{i}]"),
                     format!(
                         "unknown model {m:?}; expected one of {}",
-                        soilpen_formulas::MODEL_LIST
+                        soilpen_formulas::MODEL_IDS.join(", ")
                     ),
                 ));
             }
