@@ -1,0 +1,121 @@
+#!/usr/bin/env python3
+"""soilpen against LAMMPS on the issue-3 bench bed, in the same minutes.
+
+    cargo build --release -p soilpen-core --example bench_bed
+    python3 cases/bench/lammps/compare.py [--rounds 3] [--steps 1000] [--skin 5e-5]
+
+Runs, alternately and ``--rounds`` times: soilpen's ``bench_bed`` example on 1
+and 2 threads, and LAMMPS (``lmp``, gran/hertz/history, ``in.bed_50k``) on 1
+and 2 MPI ranks, all on the bed file ``cases/bench/generated/bed_50k.csv``
+(made by the first ``bench_bed`` run; converted here to a LAMMPS data file
+beside it). Prints particle-steps per second of each run, the ratios of each
+round (soilpen / LAMMPS at equal cores) and the load average. LAMMPS's figure
+is its ``Loop time`` (the time steps only, no set-up); soilpen's is the wall
+clock of its steps. This is a benchmark, not a test: the host is shared and
+its speed drifts by ±15 % over hours, so only ratios of one round mean much.
+
+Needs LAMMPS with the GRANULAR package (Debian: ``apt-get install lammps``)
+and ``mpirun``. As root, Open MPI wants ``--allow-run-as-root`` (added).
+"""
+
+import argparse
+import csv
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parents[2]
+BED = ROOT / "cases" / "bench" / "generated" / "bed_50k.csv"
+DENSITY = 2650.0  # cases/bench/bed_50k.toml
+
+
+def write_data(bed: Path, data: Path) -> int:
+    """Writes the bed CSV as a LAMMPS data file (atom_style sphere); returns N."""
+    with bed.open() as f:
+        rows = list(csv.DictReader(f))
+    tmp = data.with_suffix(".tmp")
+    with tmp.open("w") as f:
+        f.write(f"soilpen bench bed {bed.name}\n\n{len(rows)} atoms\n1 atom types\n\n")
+        f.write("0.0 0.08 xlo xhi\n0.0 0.08 ylo yhi\n0.0 0.2 zlo zhi\n\n")
+        f.write("Atoms # sphere\n\n")
+        for k, r in enumerate(rows, 1):
+            d = 2.0 * float(r["radius"])
+            f.write(f"{k} 1 {d!r} {DENSITY} {r['x']} {r['y']} {r['z']}\n")
+        f.write("\nVelocities\n\n")
+        for k, r in enumerate(rows, 1):
+            v = [r.get(c) or "0" for c in ("vx", "vy", "vz")]
+            f.write(f"{k} {v[0]} {v[1]} {v[2]} 0 0 0\n")
+    os.replace(tmp, data)
+    return len(rows)
+
+
+def run_lammps(ranks: int, data: Path, skin: float, steps: int) -> float:
+    """LAMMPS particle-steps per second of the loop on `ranks` MPI ranks."""
+    cmd = ["mpirun", "-np", str(ranks)]
+    if os.geteuid() == 0:
+        cmd.append("--allow-run-as-root")
+    # The report goes to a log per rank count, beside the data file.
+    log = data.with_name(f"lammps_{ranks}.log")
+    cmd += ["lmp", "-in", str(HERE / "in.bed_50k"), "-log", str(log), "-screen", "none"]
+    cmd += ["-var", "data", str(data), "-var", "skin", repr(skin), "-var", "steps", str(steps)]
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    subprocess.run(cmd, check=True, env=env, stdout=subprocess.DEVNULL)
+    text = log.read_text()
+    m = re.search(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps with (\d+) atoms", text)
+    if not m:
+        sys.exit(f"no 'Loop time' line in {log}")
+    loop, n_steps, atoms = float(m[1]), int(m[2]), int(m[3])
+    return atoms * n_steps / loop
+
+
+def run_soilpen(bench: Path, steps: int) -> dict:
+    """soilpen particle-steps per second (wall) on 1 and 2 threads."""
+    out = subprocess.run(
+        [str(bench), str(steps), "--threads", "1,2"],
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout
+    rates = {}
+    for m in re.finditer(r"(\d+) thread\(s\): .*?= ([0-9.]+) M particle-steps/s", out):
+        rates[int(m[1])] = float(m[2]) * 1e6
+    if set(rates) != {1, 2}:
+        sys.exit(f"unexpected bench_bed output:\n{out}")
+    return rates
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--bench", type=Path, help="bench_bed binary (default: the target dir's)")
+    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--steps", type=int, default=1000)
+    ap.add_argument("--skin", type=float, default=5e-5, help="LAMMPS neighbour skin [m]")
+    a = ap.parse_args()
+    target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
+    bench = a.bench or target / "release" / "examples" / "bench_bed"
+    if not bench.exists():
+        sys.exit(f"{bench}: not found; build it: cargo build --release -p soilpen-core --example bench_bed")
+    if not BED.exists():
+        print("making the bed (one bench_bed run of 1 step)...", flush=True)
+        subprocess.run([str(bench), "1", "--threads", "1"], check=True, stdout=subprocess.DEVNULL)
+    data = BED.with_suffix(".lammps.data")
+    n = write_data(BED, data)
+    print(f"bed {BED.name}: {n} spheres; {a.steps} steps; LAMMPS skin {a.skin} m")
+    print("round | soilpen 1 | LAMMPS 1 | ratio 1 | soilpen 2 | LAMMPS 2 | ratio 2 | load")
+    for k in range(1, a.rounds + 1):
+        ours = run_soilpen(bench, a.steps)
+        l1 = run_lammps(1, data, a.skin, a.steps)
+        l2 = run_lammps(2, data, a.skin, a.steps)
+        load = os.getloadavg()[0]
+        print(
+            f"{k} | {ours[1] / 1e6:.2f} M | {l1 / 1e6:.2f} M | {ours[1] / l1:.2f} | "
+            f"{ours[2] / 1e6:.2f} M | {l2 / 1e6:.2f} M | {ours[2] / l2:.2f} | {load:.1f}",
+            flush=True,
+        )
+
+
+if __name__ == "__main__":
+    main()
