@@ -12,6 +12,7 @@
 mod common;
 use common::grain_pair::*;
 use common::*;
+use soilpen_core::checkpoint::CheckpointFile;
 use soilpen_core::scene::Scene;
 use soilpen_core::{EngineError, Simulation};
 use std::path::Path;
@@ -179,8 +180,8 @@ fn siblings_do_not_interact_while_overlapping_and_do_once_apart() {
 }
 
 /// Sand in a steel box (common scene), a rigid sphere at 20 m/s into it,
-/// grains of 1 mm crushing at 1 MPa (4 N) into fragments.
-fn jostled_bed(threads: usize) -> Simulation {
+/// grains of 1 mm crushing at 1 MPa (4 N) into fragments; assembled.
+fn jostled_bed_at_start(threads: usize) -> Simulation {
     let text = simulation(4.0e-4, None, None, threads)
         + &rolling_sand_in_steel_box(Some(0.05))
         + &split_rule(1.0e6, 0.5)
@@ -188,7 +189,12 @@ fn jostled_bed(threads: usize) -> Simulation {
     let mut s = scene_from(&text);
     s.simulation.guards.overlap_abort = 0.9;
     fill_jostled_box(&mut s, 1500);
-    let mut sim = Simulation::new(&s, Path::new(".")).expect("assembles");
+    Simulation::new(&s, Path::new(".")).expect("assembles")
+}
+
+/// [`jostled_bed_at_start`] run to its end.
+fn jostled_bed(threads: usize) -> Simulation {
+    let mut sim = jostled_bed_at_start(threads);
     sim.run().expect("runs");
     sim
 }
@@ -220,9 +226,52 @@ fn splits_are_bit_identical_on_one_and_two_threads() {
     let input = 0.5 * 7850.0 * (4.0 / 3.0) * std::f64::consts::PI * 1e-6 * 400.0;
     println!("balance {:e} J of {input:e} J", e.balance);
     assert!(e.balance.abs() < 1e-3 * input, "{e:?}");
-    // A growing particle count has no checkpoint capture yet: refused.
-    let err = one.checkpoint().expect_err("refused");
-    assert!(err.to_string().contains("fragments = \"split\""), "{err}");
+}
+
+#[test]
+fn a_split_run_resumes_from_a_checkpoint_bit_for_bit() {
+    // Checkpointed while the particle count has grown and sibling pairs are
+    // still kept apart, restored into a fresh 2-thread simulation of the
+    // same scene: it must end exactly as the uninterrupted 1-thread run,
+    // with splits before and after the checkpoint.
+    let whole = jostled_bed(1);
+    let mut first = jostled_bed_at_start(1);
+    first.step(whole.step_count() * 2 / 5).expect("steps");
+    let (n, splits, pairs) = (
+        first.particle_count(),
+        first.crush_events(),
+        first.sibling_pairs(),
+    );
+    let bytes = first
+        .checkpoint()
+        .expect("split runs checkpoint")
+        .to_bytes();
+    let mem = Path::new("mem");
+    let back = CheckpointFile::from_bytes(&bytes, mem).expect("reads back");
+    let mut second = jostled_bed_at_start(2);
+    second.restore(&back, mem).expect("restores");
+    assert!(second.checkpoint().expect("again").to_bytes() == bytes);
+    second.run().expect("runs on");
+    println!(
+        "checkpoint at step {}: {n} particles, {splits} splits, {pairs} sibling pairs; end: {} splits",
+        first.step_count(),
+        whole.crush_events()
+    );
+    assert!(n > 1500 && pairs > 0, "grown, with siblings kept apart");
+    assert!(
+        whole.crush_events() > splits,
+        "splits after the checkpoint too"
+    );
+    assert_eq!(whole.step_count(), second.step_count());
+    assert_eq!(whole.crush_events(), second.crush_events());
+    assert_eq!(whole.particle_count(), second.particle_count());
+    assert_eq!(whole.sibling_pairs(), second.sibling_pairs());
+    assert_eq!(whole.positions(), second.positions());
+    assert_eq!(whole.velocities(), second.velocities());
+    assert_eq!(whole.angular_velocities(), second.angular_velocities());
+    assert_eq!(whole.radii(), second.radii());
+    assert_eq!(whole.energy(), second.energy());
+    assert_eq!(whole.projectile_state(), second.projectile_state());
 }
 
 #[test]

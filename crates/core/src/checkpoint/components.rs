@@ -1,9 +1,10 @@
 //! [`Checkpointable`] for the engine's plain-data components: the particle
 //! store (every array, internal order), the energy books, the contact sums
-//! of the last step and the rigid body.
+//! of the last step, the rigid body and the excluded sibling fragments.
 
 use super::{CheckpointError, Checkpointable, Decoder, Encoder};
 use crate::contact::ContactStats;
+use crate::crushing::siblings::Siblings;
 use crate::energy::EnergyBooks;
 use crate::particles::ParticleStore;
 use crate::projectile::RigidBody;
@@ -33,8 +34,31 @@ impl Checkpointable for ParticleStore {
     }
 
     fn restore_state(&mut self, d: &mut Decoder) -> Result<(), CheckpointError> {
-        let n = self.len();
-        d.len_eq(0, n, "particles")?;
+        self.restore_grown(d, false)
+    }
+}
+
+impl ParticleStore {
+    /// [`Checkpointable::restore_state`]; with `may_grow` (grains split into
+    /// fragments, which append particles) the checkpoint may hold more
+    /// particles than this freshly assembled store, never fewer.
+    pub fn restore_grown(
+        &mut self,
+        d: &mut Decoder,
+        may_grow: bool,
+    ) -> Result<(), CheckpointError> {
+        let n = if may_grow {
+            let (n, assembled) = (d.len(0)?, self.len());
+            if n < assembled {
+                return Err(CheckpointError::Mismatch(format!(
+                    "particles: the checkpoint holds {n}, fewer than the {assembled} this scene assembles"
+                )));
+            }
+            n
+        } else {
+            d.len_eq(0, self.len(), "particles")?;
+            self.len()
+        };
         let v3 = |d: &mut Decoder| -> Result<Vec<_>, CheckpointError> {
             let v = d.v3s()?;
             check_len(v.len(), n)?;
@@ -86,6 +110,28 @@ fn check_len(found: usize, n: usize) -> Result<(), CheckpointError> {
         Err(CheckpointError::Mismatch(format!(
             "a particle array holds {found} values, the scene has {n} particles"
         )))
+    }
+}
+
+impl Checkpointable for Siblings {
+    fn save_state(&self, e: &mut Encoder) {
+        e.len(self.len());
+        for &(a, b) in self.pairs() {
+            e.u32(a);
+            e.u32(b);
+        }
+    }
+
+    /// The pairs only: the caller re-indexes them ([`Siblings::reindex`])
+    /// once the particles are restored.
+    fn restore_state(&mut self, d: &mut Decoder) -> Result<(), CheckpointError> {
+        let n = d.len(8)?;
+        let mut pairs = Vec::with_capacity(n);
+        for _ in 0..n {
+            pairs.push((d.u32()?, d.u32()?));
+        }
+        self.set_pairs(pairs)
+            .map_err(|why| CheckpointError::Mismatch(format!("sibling fragments: {why}")))
     }
 }
 
@@ -165,5 +211,42 @@ impl Checkpointable for RigidBody {
         self.mass = d.f64()?;
         self.inertia = d.v3()?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn store(n: usize) -> ParticleStore {
+        let mut p = ParticleStore::default();
+        for k in 0..n {
+            p.push([k as f64, 0.0, 0.0], [0.0; 3], [0.0; 3], 0.4, 1.0, 0);
+        }
+        p
+    }
+
+    #[test]
+    fn a_grown_store_restores_only_where_growth_is_allowed_and_never_shrinks() {
+        let mut e = Encoder::new();
+        store(3).save_state(&mut e);
+        let bytes = e.into_bytes();
+        let restore = |n: usize, may_grow: bool| {
+            let mut p = store(n);
+            let mut d = Decoder::new(&bytes, "engine");
+            p.restore_grown(&mut d, may_grow).map(|()| p)
+        };
+        // 2 assembled, 3 saved (one fragment appended): restored whole.
+        let p = restore(2, true).expect("grown");
+        assert_eq!(
+            (p.len(), p.position[2].x, p.id.clone()),
+            (3, 2.0, vec![0, 1, 2])
+        );
+        // Without split crushing the counts must agree.
+        let err = restore(2, false).expect_err("refused").to_string();
+        assert!(err.contains("holds 3, this scene assembles 2"), "{err}");
+        // Fewer saved than assembled: refused even where growth is allowed.
+        let err = restore(4, true).expect_err("refused").to_string();
+        assert!(err.contains("holds 3, fewer than the 4"), "{err}");
     }
 }

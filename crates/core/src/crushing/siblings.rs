@@ -96,6 +96,25 @@ impl Siblings {
     pub fn pairs(&self) -> &[(u32, u32)] {
         &self.pairs
     }
+
+    /// Replaces the pairs (a checkpoint's), which must be as [`Self::pairs`]
+    /// gives them: `(min id, max id)` of two different ids, sorted, no
+    /// duplicate. The slots are stale until the next [`Self::reindex`].
+    pub fn set_pairs(&mut self, pairs: Vec<(u32, u32)>) -> Result<(), &'static str> {
+        if pairs.iter().any(|&(a, b)| a >= b) {
+            return Err("a pair is not (smaller id, larger id)");
+        }
+        if pairs.windows(2).any(|w| w[0] >= w[1]) {
+            return Err("the pairs are not sorted and distinct");
+        }
+        self.pairs = pairs;
+        Ok(())
+    }
+
+    /// Whether every id of a pair is below `n` (the particle count).
+    pub fn fits(&self, n: usize) -> bool {
+        self.pairs.iter().all(|&(_, b)| (b as usize) < n)
+    }
 }
 
 /// Whether internal particles `i` and `j` overlap (centres closer than the

@@ -2,7 +2,8 @@
 //! [`crate::checkpoint`] for what is saved and why it is enough).
 //!
 //! Sections: `engine` (step, time, dt, counters, books, last contact sums,
-//! guards, particle store, rebuild positions), `contact_history` (one
+//! guards, particle store, rebuild positions and, where grains split into
+//! fragments, the sibling pairs still kept apart), `contact_history` (one
 //! [`history::SavedHistory`] per law class, in class order) and, with a
 //! rigid projectile, `projectile.rigid`; with a deformable one,
 //! `projectile.deformable` (its [`crate::projectile::fe::FeState`] arrays,
@@ -32,15 +33,18 @@ impl Simulation {
     /// Whether every component of this simulation can be checkpointed
     /// (each evolving component needs its own state capture).
     pub fn checkpoint_support(&self) -> Result<(), CheckpointError> {
-        // Every component has its capture: the particles, the rigid
-        // projectile, the deformable one and its coupling to particles —
-        // but not a particle count that grows (grains split into fragments).
-        if self.crushing.as_ref().is_some_and(|c| c.splits()) {
-            return Err(CheckpointError::Unsupported(
-                "[[crushing]] with fragments = \"split\" (the particle count grows)".into(),
-            ));
-        }
+        // Every component has its capture: the particles (also a count
+        // grown by split grains, with their sibling exclusions), the rigid
+        // projectile, the deformable one and its coupling to particles.
         Ok(())
+    }
+
+    /// The sibling exclusions of a run whose grains split, else `None`.
+    fn split_siblings(&self) -> Option<&crate::crushing::siblings::Siblings> {
+        self.crushing
+            .as_ref()
+            .filter(|c| c.splits())
+            .map(|c| c.siblings())
     }
 
     /// The whole evolving state as a checkpoint (the run driver adds its
@@ -61,6 +65,9 @@ impl Simulation {
         self.guards.save_state(&mut e);
         self.particles.save_state(&mut e);
         e.v3s(&self.at_rebuild);
+        if let Some(s) = self.split_siblings() {
+            s.save_state(&mut e);
+        }
         f.add(ENGINE, e);
         let mut e = Encoder::new();
         let saved = self.saved_history();
@@ -150,10 +157,21 @@ impl Simulation {
         self.books.restore_state(&mut d)?;
         self.stats.restore_state(&mut d)?;
         self.guards.restore_state(&mut d)?;
-        self.particles.restore_state(&mut d)?;
+        let splits = self.split_siblings().is_some();
+        self.particles.restore_grown(&mut d, splits)?;
         self.at_rebuild = d.v3s()?;
-        d.finish()?;
         let n = self.particles.len();
+        if let Some(c) = self.crushing.as_mut().filter(|_| splits) {
+            let s = c.siblings_mut();
+            s.restore_state(&mut d)?;
+            if !s.fits(n) {
+                return Err(mismatch(
+                    "a sibling pair names a particle the checkpoint does not hold".into(),
+                ));
+            }
+            s.reindex(&self.particles.id);
+        }
+        d.finish()?;
         if self.at_rebuild.len() != n || self.stats.max_overlap_particle >= n.max(1) {
             return Err(mismatch(
                 "the rebuild positions do not match the particles".into(),
