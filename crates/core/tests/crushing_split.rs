@@ -210,12 +210,7 @@ fn splits_are_bit_identical_on_one_and_two_threads() {
     );
     assert!(one.crush_events() > 10, "{}", one.crush_events());
     assert!(one.particle_count() > 1500 + 10);
-    assert_eq!(one.crush_events(), two.crush_events());
-    assert_eq!(one.positions(), two.positions());
-    assert_eq!(one.velocities(), two.velocities());
-    assert_eq!(one.angular_velocities(), two.angular_velocities());
-    assert_eq!(one.radii(), two.radii());
-    assert_eq!(one.energy(), two.energy());
+    assert_same_run(&one, &two);
     // The books close with hundreds of splits, the projectile's reaction
     // and the damping corrections included: the balance stays at the
     // integration error of the damped, frictional bed (measured: 9.0e-5 of
@@ -262,16 +257,23 @@ fn a_split_run_resumes_from_a_checkpoint_bit_for_bit() {
         whole.crush_events() > splits,
         "splits after the checkpoint too"
     );
-    assert_eq!(whole.step_count(), second.step_count());
-    assert_eq!(whole.crush_events(), second.crush_events());
-    assert_eq!(whole.particle_count(), second.particle_count());
-    assert_eq!(whole.sibling_pairs(), second.sibling_pairs());
-    assert_eq!(whole.positions(), second.positions());
-    assert_eq!(whole.velocities(), second.velocities());
-    assert_eq!(whole.angular_velocities(), second.angular_velocities());
-    assert_eq!(whole.radii(), second.radii());
-    assert_eq!(whole.energy(), second.energy());
-    assert_eq!(whole.projectile_state(), second.projectile_state());
+    assert_same_run(&whole, &second);
+}
+
+/// Two runs of one split scene ended in the same state, bit for bit: step,
+/// splits, particles, siblings, the particles' motion and radii, the books
+/// and the projectile.
+fn assert_same_run(a: &Simulation, b: &Simulation) {
+    assert_eq!(a.step_count(), b.step_count());
+    assert_eq!(a.crush_events(), b.crush_events());
+    assert_eq!(a.particle_count(), b.particle_count());
+    assert_eq!(a.sibling_pairs(), b.sibling_pairs());
+    assert_eq!(a.positions(), b.positions());
+    assert_eq!(a.velocities(), b.velocities());
+    assert_eq!(a.angular_velocities(), b.angular_velocities());
+    assert_eq!(a.radii(), b.radii());
+    assert_eq!(a.energy(), b.energy());
+    assert_eq!(a.projectile_state(), b.projectile_state());
 }
 
 #[test]
