@@ -672,7 +672,7 @@ fn rolling_inertia(st: &KernelState, i: usize) -> f64 {
 }
 
 /// What a block's kernel reads and writes besides its block and records.
-type BlockArgs<'a, 'b> = (
+pub(super) type BlockArgs<'a, 'b> = (
     &'a KernelState<'b>,
     &'a [PairParams],
     &'a [u32],
@@ -683,7 +683,7 @@ type BlockArgs<'a, 'b> = (
 
 /// Particle i's velocity, angular velocity (zero where the class makes no
 /// torque), radius and mass, read once per particle by the kernel.
-type Own = (V3, V3, f64, f64);
+pub(super) type Own = (V3, V3, f64, f64);
 
 /// The kernel input of the touching pair `(i, j)` with centre offset
 /// `d = x_i − x_j`, its length and `r_i + r_j` (law class `<T, R>`: the
@@ -792,6 +792,18 @@ fn compute_block<L: NormalLaw, T: TangentialMode, R: RollingMode, const ENERGY: 
     out: &mut [V3],
     (st, params, param_of, force, torque, (write_force, write_torque)): BlockArgs,
 ) {
+    #[cfg(target_arch = "x86_64")]
+    if wide_class::<L, T, R>() && super::kernel_avx512::applies(params, st.position.len()) {
+        let args = (
+            st,
+            params,
+            param_of,
+            force,
+            torque,
+            (write_force, write_torque),
+        );
+        return super::kernel_avx512::compute_block::<ENERGY>(blk, out, args);
+    }
     let mut stats = ContactStats::default();
     let nm = st.n_materials;
     let dt = st.dt;
@@ -887,64 +899,103 @@ fn compute_block<L: NormalLaw, T: TangentialMode, R: RollingMode, const ENERGY: 
                 out[stride * k + 1] = t_j;
             }
         }
-        let (w0, w1) = (
-            blk.wall_offsets[l] as usize,
-            blk.wall_offsets[l + 1] as usize,
-        );
-        for k in w0..w1 {
-            let face = blk.wall_face[k] as usize;
-            let (gap, n) = st.faces[face].gap(&xi);
-            let delta = ri - gap;
-            if delta <= 0.0 {
-                if T::ACTIVE {
-                    blk.wall_hist_t[k] = V3::zeros();
-                }
-                if R::HISTORY {
-                    blk.wall_hist_r[k] = V3::zeros();
-                }
-                if L::HISTORY {
-                    blk.wall_hist_n[k] = 0.0;
-                }
-                if R::ACTIVE && blk.wall_hist_m[k] != V3::zeros() {
-                    let w_last = last_spin(&wh[i], &w[i], first);
-                    book_last_work(&mut blk.wall_hist_m[k], &w_last, dt, &mut stats);
-                }
-                continue;
-            }
-            let p = match single {
-                Some(p) => p,
-                None => &params[param_of[row + st.face_material[face] as usize] as usize],
-            };
-            let c = wall_input::<T, R>(st, i, (n, delta), (vi, wi, ri, mi), first);
-            let mut none = (V3::zeros(), V3::zeros());
-            let mut no_n = 0.0;
-            let ht = slot(T::ACTIVE, &mut blk.wall_hist_t, k, &mut scratch);
-            let hr = slot(R::HISTORY, &mut blk.wall_hist_r, k, &mut none.0);
-            let hm = slot(R::ACTIVE, &mut blk.wall_hist_m, k, &mut none.1);
-            let hn = slot(L::HISTORY, &mut blk.wall_hist_n, k, &mut no_n);
-            let (f, t_i, _) =
-                evaluate_with::<L, T, R, ENERGY>(p, &c, ht, hr, hm, hn, dt, &mut stats);
-            stats.contacts += 1;
-            note_overlap(&mut stats, delta, ri, i);
-            fi += f;
-            if makes_torque::<T, R>() {
-                ti += t_i;
-            }
+        if blk.wall_offsets[l] != blk.wall_offsets[l + 1] {
+            let pp = (single, params, param_of);
+            let own = (xi, (vi, wi, ri, mi));
+            wall_contacts::<L, T, R, ENERGY>(blk, l, st, pp, own, (&mut fi, &mut ti), &mut stats);
         }
-        if write_force {
-            force[l] = fi;
-        } else {
-            force[l] += fi;
-        }
-        if makes_torque::<T, R>() {
-            if write_torque {
-                torque[l] = ti;
-            } else {
-                torque[l] += ti;
-            }
-        }
+        store_sums::<T, R>((fi, ti), (force, torque), l, (write_force, write_torque));
     }
     blk.stats = stats;
+}
+
+/// The parameters of a class: the single pair's, or the table and its index.
+pub(super) type ClassParams<'a> = (Option<&'a PairParams>, &'a [PairParams], &'a [u32]);
+
+/// The wall contacts of block particle `l` (its centre, and its velocity,
+/// spin, radius and mass `own`), added to its sums `fi`, `ti` after its
+/// particle contacts.
+#[inline(always)]
+pub(super) fn wall_contacts<L: NormalLaw, T: TangentialMode, R: RollingMode, const ENERGY: bool>(
+    blk: &mut ContactBlock,
+    l: usize,
+    st: &KernelState,
+    (single, params, param_of): ClassParams,
+    (xi, (vi, wi, ri, mi)): (V3, Own),
+    (fi, ti): (&mut V3, &mut V3),
+    stats: &mut ContactStats,
+) {
+    let (w0, w1) = (
+        blk.wall_offsets[l] as usize,
+        blk.wall_offsets[l + 1] as usize,
+    );
+    let i = blk.first + l;
+    let (w, wh) = (st.angular_velocity, st.angular_velocity_half);
+    let (dt, first) = (st.dt, st.opening_only);
+    let row = st.material[i] as usize * st.n_materials;
+    let mut scratch = V3::zeros();
+    for k in w0..w1 {
+        let face = blk.wall_face[k] as usize;
+        let (gap, n) = st.faces[face].gap(&xi);
+        let delta = ri - gap;
+        if delta <= 0.0 {
+            if T::ACTIVE {
+                blk.wall_hist_t[k] = V3::zeros();
+            }
+            if R::HISTORY {
+                blk.wall_hist_r[k] = V3::zeros();
+            }
+            if L::HISTORY {
+                blk.wall_hist_n[k] = 0.0;
+            }
+            if R::ACTIVE && blk.wall_hist_m[k] != V3::zeros() {
+                let w_last = last_spin(&wh[i], &w[i], first);
+                book_last_work(&mut blk.wall_hist_m[k], &w_last, dt, stats);
+            }
+            continue;
+        }
+        let p = match single {
+            Some(p) => p,
+            None => &params[param_of[row + st.face_material[face] as usize] as usize],
+        };
+        let c = wall_input::<T, R>(st, i, (n, delta), (vi, wi, ri, mi), first);
+        let mut none = (V3::zeros(), V3::zeros());
+        let mut no_n = 0.0;
+        let ht = slot(T::ACTIVE, &mut blk.wall_hist_t, k, &mut scratch);
+        let hr = slot(R::HISTORY, &mut blk.wall_hist_r, k, &mut none.0);
+        let hm = slot(R::ACTIVE, &mut blk.wall_hist_m, k, &mut none.1);
+        let hn = slot(L::HISTORY, &mut blk.wall_hist_n, k, &mut no_n);
+        let (f, t_i, _) = evaluate_with::<L, T, R, ENERGY>(p, &c, ht, hr, hm, hn, dt, stats);
+        stats.contacts += 1;
+        note_overlap(stats, delta, ri, i);
+        *fi += f;
+        if makes_torque::<T, R>() {
+            *ti += t_i;
+        }
+    }
+}
+
+/// Writes (or adds, per flag) block particle `l`'s sums `fi`, `ti` into its
+/// force and torque (the torque only where the class makes torque).
+#[inline(always)]
+pub(super) fn store_sums<T: TangentialMode, R: RollingMode>(
+    (fi, ti): (V3, V3),
+    (force, torque): (&mut [V3], &mut [V3]),
+    l: usize,
+    (write_force, write_torque): (bool, bool),
+) {
+    if write_force {
+        force[l] = fi;
+    } else {
+        force[l] += fi;
+    }
+    if makes_torque::<T, R>() {
+        if write_torque {
+            torque[l] = ti;
+        } else {
+            torque[l] += ti;
+        }
+    }
 }
 
 /// The history record `k` of a contact when the class keeps that history
@@ -963,7 +1014,7 @@ fn slot<'a, X>(kept: bool, records: &'a mut [X], k: usize, spare: &'a mut X) -> 
 /// is done only when the ratio can beat the current largest: the product
 /// test, relaxed by 4 ulp, never rejects a ratio the division would accept.
 #[inline(always)]
-fn note_overlap(stats: &mut ContactStats, delta: f64, r: f64, i: usize) {
+pub(super) fn note_overlap(stats: &mut ContactStats, delta: f64, r: f64, i: usize) {
     if delta >= stats.max_overlap * r * (1.0 - 4.0 * f64::EPSILON) {
         let ratio = delta / r;
         if ratio > stats.max_overlap {
@@ -971,6 +1022,16 @@ fn note_overlap(stats: &mut ContactStats, delta: f64, r: f64, i: usize) {
             stats.max_overlap_particle = i;
         }
     }
+}
+
+/// Whether `<L, T, R>` is Hertz–Mindlin + Coulomb + no rolling, the class
+/// with an AVX-512 kernel (folded at compile time).
+#[inline(always)]
+fn wide_class<L: NormalLaw, T: TangentialMode, R: RollingMode>() -> bool {
+    use std::any::TypeId;
+    TypeId::of::<L>() == TypeId::of::<super::hertz_mindlin::Hertz>()
+        && TypeId::of::<T>() == TypeId::of::<super::friction::Coulomb>()
+        && TypeId::of::<R>() == TypeId::of::<super::rolling::NoRolling>()
 }
 
 /// Whether class `<T, R>` makes torque (a constant, folded at compile time).

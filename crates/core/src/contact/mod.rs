@@ -80,6 +80,20 @@ pub mod friction;
 pub mod hertz_mindlin;
 pub mod history;
 pub mod kernel;
+#[cfg(target_arch = "x86_64")]
+mod kernel_avx512;
+#[cfg(target_arch = "x86_64")]
+pub use kernel_avx512::{set_wide_kernel, wide_kernel_active};
+
+/// Whether the AVX-512 contact kernel runs (never on this architecture).
+#[cfg(not(target_arch = "x86_64"))]
+pub fn wide_kernel_active() -> bool {
+    false
+}
+
+/// Switches the AVX-512 contact kernel (none on this architecture: no effect).
+#[cfg(not(target_arch = "x86_64"))]
+pub fn set_wide_kernel(_enabled: bool) {}
 pub mod linear;
 pub mod rolling;
 pub mod thornton;

@@ -1,0 +1,707 @@
+//! Eight contacts at once: the particle–particle contacts of the law class
+//! Hertz–Mindlin + Coulomb friction + no rolling resistance (the commonest,
+//! and the benchmark's) in the eight f64 lanes of an AVX-512 register,
+//! chosen at run time on processors that have AVX-512F/DQ; other processors,
+//! other classes, wall contacts and multi-material scenes run the scalar
+//! kernel ([`super::kernel`]).
+//!
+//! Bit-identical to the scalar kernel, lane by lane: every lane does the
+//! scalar kernel's IEEE operations in its order (nalgebra's `dot` is
+//! `(x x' + y y') + z z'`, its `cross` term for term, `V3 * s` and `V3 / s`
+//! per component; no fused multiply–add, which rustc never forms by itself
+//! and this module never asks for), and `vsqrtpd`/`vdivpd` round correctly
+//! as `sqrtsd`/`divsd` do. The scalar kernel's branches are masks here: both
+//! sides are computed and blended (the sliding side only where a lane
+//! slides). Per chunk of 64 slots of a block, a first pass finds the pairs
+//! that touch (eight slots per test), and the touching slots, compacted,
+//! are evaluated eight at a time (each lane with its own owner and
+//! partner); the order-dependent sums (each particle's force and torque,
+//! the block's books, the largest overlap) are then added entry by entry in
+//! slot order by scalar code, as the scalar kernel adds them, with each
+//! particle's wall contacts after its particle contacts.
+//! `tests/wide_kernel.rs` runs a dense frictional bed through both paths
+//! and compares the states bit for bit.
+//!
+//! Measured on the bench bed (Sapphire Rapids, 1 thread, alternated with
+//! the scalar build): about 15 % more particle-steps per CPU-second.
+//! Valgrind (3.19) has no AVX-512 and hides it from the program, so
+//! callgrind counts the scalar path only.
+//!
+//! `SOILPEN_SCALAR_KERNEL=1` in the environment (read once), or
+//! [`set_wide_kernel`]`(false)`, makes every block take the scalar path.
+
+use super::kernel::{note_overlap, store_sums, wall_contacts, BlockArgs, KernelState};
+use super::{ContactStats, V3};
+use crate::materials::PairParams;
+use crate::neighbors::verlet::ContactBlock;
+use std::arch::x86_64::*;
+use std::sync::atomic::{AtomicU8, Ordering};
+
+/// The wide path's state: 0 not decided yet, 1 on, 2 off.
+static WIDE: AtomicU8 = AtomicU8::new(0);
+
+/// The slots of one group: the lanes of a register.
+const LANES: usize = 8;
+
+// A V3 is three contiguous f64 (the gathers below index it as such).
+const _: () = assert!(std::mem::size_of::<V3>() == 3 * std::mem::size_of::<f64>());
+
+/// Whether the AVX-512 kernel runs: the processor has AVX-512F and DQ and
+/// it is not switched off (environment `SOILPEN_SCALAR_KERNEL=1` or
+/// [`set_wide_kernel`]). Decided once, then one relaxed load per block.
+pub fn wide_kernel_active() -> bool {
+    match WIDE.load(Ordering::Relaxed) {
+        1 => true,
+        2 => false,
+        _ => {
+            let off = std::env::var_os("SOILPEN_SCALAR_KERNEL").is_some_and(|v| v == "1");
+            let on = !off && detected();
+            WIDE.store(if on { 1 } else { 2 }, Ordering::Relaxed);
+            on
+        }
+    }
+}
+
+/// Switches the AVX-512 kernel on (where the processor has it) or off, for
+/// every simulation of the process from its next step: the results are the
+/// same bit for bit, only the speed differs (for comparisons and tests).
+pub fn set_wide_kernel(enabled: bool) {
+    let on = enabled && detected();
+    WIDE.store(if on { 1 } else { 2 }, Ordering::Relaxed);
+}
+
+/// AVX-512F and DQ (and the AVX2 they extend) on this processor.
+fn detected() -> bool {
+    is_x86_feature_detected!("avx512f")
+        && is_x86_feature_detected!("avx512dq")
+        && is_x86_feature_detected!("avx2")
+}
+
+/// Whether block `blk` can take the wide path: one material pair (the
+/// lanes broadcast its numbers) and indices that fit the 32-bit gather
+/// offsets (`3 n < 2³¹`).
+pub(super) fn applies(params: &[PairParams], n: usize) -> bool {
+    params.len() == 1 && n <= (i32::MAX as usize) / 3 && wide_kernel_active()
+}
+
+/// The slots triaged at once (a bit mask of them), then evaluated eight
+/// touching ones at a time.
+const CHUNK: usize = 64;
+
+/// The block kernel of `<Hertz, Coulomb, NoRolling>` on the wide path: the
+/// same sums, records, histories and stats as the scalar block kernel, bit
+/// for bit. Only where [`applies`] said so.
+///
+/// Per chunk of slots: which pairs touch (eight slots per test), the
+/// touching slots compacted and evaluated eight at a time, the chunk's
+/// records zeroed, then the touching slots in order write their records and
+/// add their terms; each particle's wall contacts follow its last slot.
+pub(super) fn compute_block<const ENERGY: bool>(
+    blk: &mut ContactBlock,
+    out: &mut [V3],
+    (st, params, param_of, force, torque, flags): BlockArgs,
+) {
+    type L = super::hertz_mindlin::Hertz;
+    type T = super::friction::Coulomb;
+    type R = super::rolling::NoRolling;
+    let p = &params[0];
+    let n = st.position.len();
+    let st = &KernelState {
+        velocity: &st.velocity[..n],
+        angular_velocity: &st.angular_velocity[..n],
+        velocity_half: &st.velocity_half[..n],
+        angular_velocity_half: &st.angular_velocity_half[..n],
+        radius: &st.radius[..n],
+        mass: &st.mass[..n],
+        ..*st
+    };
+    // The slot arrays are taken out of the block while its wall contacts
+    // (which borrow the block) are evaluated, and put back at the end.
+    let (mut hist_t, partner_v, offsets_v) = (
+        std::mem::take(&mut blk.hist_t),
+        std::mem::take(&mut blk.partner),
+        std::mem::take(&mut blk.offsets),
+    );
+    let (first, count) = (blk.first, blk.count);
+    // Owners and partners are indices below n: checked here (owners, once
+    // per block) and per chunk (partners), as the gathers do not check.
+    assert!(first + count <= n, "block beyond the particles");
+    let offsets = &offsets_v[..count + 1];
+    let total = offsets[count] as usize;
+    let hist = &mut hist_t[..total];
+    let out = &mut out[..2 * total];
+    let partner = &partner_v[..total];
+    // The spring gathers index the slots as f64 triples in 32 bits.
+    assert!(total <= i32::MAX as usize / 3, "too many slots in a block");
+    let law = Law {
+        e2: 2.0 * p.e_star,
+        g8: 8.0 * p.g_star,
+        damping: p.damping,
+        damping_tn: p.damping_tn,
+        friction: p.friction,
+        dt: st.dt,
+    };
+    let mut r = Lanes::new();
+    let mut stats = ContactStats::default();
+    let (mut fi, mut ti) = (V3::zeros(), V3::zeros());
+    // `l`: the particle whose sums are open; `o`: the owner cursor.
+    let (mut l, mut o) = (0, 0);
+    let single = (Some(p), params, param_of);
+    let own = |l: usize| {
+        let i = first + l;
+        let v = (
+            st.velocity[i],
+            st.angular_velocity[i],
+            st.radius[i],
+            st.mass[i],
+        );
+        (st.position[i], v)
+    };
+    let mut owner = [0u32; CHUNK + LANES];
+    let mut touching = Touching::default();
+    let mut c0 = 0;
+    while c0 < total {
+        let m = CHUNK.min(total - c0);
+        // The owners of the chunk's slots, particle by particle (eight at
+        // once: the next particle overwrites what lies past the last one's
+        // slots); `o` ends at the particle of the chunk's last slot.
+        loop {
+            let s0 = (offsets[o] as usize).max(c0) - c0;
+            let s1 = (offsets[o + 1] as usize).min(c0 + m) - c0;
+            let i = (first + o) as u32;
+            if s1 - s0 <= LANES {
+                owner[s0..s0 + LANES].copy_from_slice(&[i; LANES]);
+            } else {
+                owner[s0..s1].fill(i);
+            }
+            if offsets[o + 1] as usize >= c0 + m {
+                break;
+            }
+            o += 1;
+        }
+        let jj = &partner[c0..c0 + m];
+        let j_max = jj.iter().fold(0, |a, &j| a.max(j));
+        assert!((j_max as usize) < n, "partner beyond the particles");
+        // SAFETY: `applies` found AVX-512F/DQ and AVX2 on this processor;
+        // the owners and partners of the chunk are below n, the length of
+        // every particle array of `st` (the asserts above), `3 n` fits an
+        // i32 (`applies`), at most CHUNK of them.
+        let mask = unsafe { triage(st, &owner[..m], jj) };
+        touching.collect(mask, c0, &owner[..m], jj);
+        for g in (0..touching.len).step_by(LANES) {
+            // SAFETY: as above, and the touching slots are below `total`,
+            // the length of `hist` (`3 total` fits an i32: asserted above);
+            // `g + 8 ≤ CHUNK`.
+            unsafe { lanes8::<ENERGY>(st, hist, &touching, g, &law, &mut r) };
+        }
+        // Apart slots: zero records. Touching ones, in slot order: their
+        // records, books and sums, after the wall contacts and the sums of
+        // every particle before their owner.
+        out[2 * c0..2 * (c0 + m)].fill(V3::zeros());
+        hist[c0..c0 + m].fill(V3::zeros());
+        for e in 0..touching.len {
+            let (k, i) = (touching.slot[e] as usize, touching.ii[e] as usize);
+            while first + l < i {
+                let sums = (&mut fi, &mut ti);
+                wall_contacts::<L, T, R, ENERGY>(blk, l, st, single, own(l), sums, &mut stats);
+                store_sums::<T, R>((fi, ti), (force, torque), l, flags);
+                (fi, ti) = (V3::zeros(), V3::zeros());
+                l += 1;
+            }
+            let v = |a: &[[f64; CHUNK]; 3]| V3::new(a[0][e], a[1][e], a[2][e]);
+            let f = v(&r.force);
+            out[2 * k] = f;
+            out[2 * k + 1] = v(&r.t_j);
+            hist[k] = v(&r.spring);
+            if ENERGY {
+                stats.elastic += r.energy_n[e];
+            }
+            stats.damping += r.damp_n[e];
+            stats.friction -= r.change[e];
+            // One of the two is `+0`: adding it changes no sum (a sum that
+            // starts at `+0` is never `−0`).
+            stats.friction += r.work[e];
+            stats.damping += r.damp_t[e];
+            if ENERGY {
+                stats.elastic += r.stored[e];
+            }
+            stats.contacts += 1;
+            note_overlap(&mut stats, r.delta[e], r.r_min[e], i);
+            fi += f;
+            ti += v(&r.t_i);
+        }
+        c0 += m;
+    }
+    while l < count {
+        let sums = (&mut fi, &mut ti);
+        wall_contacts::<L, T, R, ENERGY>(blk, l, st, single, own(l), sums, &mut stats);
+        store_sums::<T, R>((fi, ti), (force, torque), l, flags);
+        (fi, ti) = (V3::zeros(), V3::zeros());
+        l += 1;
+    }
+    blk.stats = stats;
+    (blk.hist_t, blk.partner, blk.offsets) = (hist_t, partner_v, offsets_v);
+}
+
+/// The pair numbers the lanes read (one material pair), with the scalar
+/// kernel's constant products (`2 E*`, `8 G*`) formed as it forms them.
+struct Law {
+    e2: f64,
+    g8: f64,
+    damping: f64,
+    damping_tn: f64,
+    friction: f64,
+    dt: f64,
+}
+
+/// The touching slots of a chunk, compacted: slot, owner and partner
+/// (eight spare entries: a group of eight is always loaded whole).
+struct Touching {
+    slot: [u32; CHUNK + LANES],
+    ii: [u32; CHUNK + LANES],
+    jj: [u32; CHUNK + LANES],
+    len: usize,
+}
+
+impl Default for Touching {
+    fn default() -> Self {
+        Self {
+            slot: [0; CHUNK + LANES],
+            ii: [0; CHUNK + LANES],
+            jj: [0; CHUNK + LANES],
+            len: 0,
+        }
+    }
+}
+
+impl Touching {
+    /// The slots of `mask` (bit `s`: slot `c0 + s`, owner `owner[s]`,
+    /// partner `jj[s]`), in order.
+    #[inline(always)]
+    fn collect(&mut self, mut mask: u64, c0: usize, owner: &[u32], jj: &[u32]) {
+        let mut t = 0;
+        while mask != 0 {
+            let s = mask.trailing_zeros() as usize;
+            self.slot[t] = (c0 + s) as u32;
+            self.ii[t] = owner[s];
+            self.jj[t] = jj[s];
+            t += 1;
+            mask &= mask - 1;
+        }
+        self.len = t;
+    }
+}
+
+/// What the touching slots of a chunk give, entry by entry (vectors by
+/// component). The friction and damping terms that the scalar kernel adds
+/// on one branch only are `+0` on the other.
+struct Lanes {
+    force: [[f64; CHUNK]; 3],
+    t_i: [[f64; CHUNK]; 3],
+    t_j: [[f64; CHUNK]; 3],
+    spring: [[f64; CHUNK]; 3],
+    delta: [f64; CHUNK],
+    r_min: [f64; CHUNK],
+    energy_n: [f64; CHUNK],
+    damp_n: [f64; CHUNK],
+    /// `old_stored · ΔS_t/S_t`, taken from friction.
+    change: [f64; CHUNK],
+    /// Sliding: the friction work (sticking: `+0`).
+    work: [f64; CHUNK],
+    /// Sticking: the tangential damping work (sliding: `+0`).
+    damp_t: [f64; CHUNK],
+    /// The stored tangential energy after the step.
+    stored: [f64; CHUNK],
+}
+
+impl Lanes {
+    /// All entries zero.
+    fn new() -> Self {
+        let z3 = [[0.0; CHUNK]; 3];
+        let z = [0.0; CHUNK];
+        Self {
+            force: z3,
+            t_i: z3,
+            t_j: z3,
+            spring: z3,
+            delta: z,
+            r_min: z,
+            energy_n: z,
+            damp_n: z,
+            change: z,
+            work: z,
+            damp_t: z,
+            stored: z,
+        }
+    }
+}
+
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn add(a: __m512d, b: __m512d) -> __m512d {
+    _mm512_add_pd(a, b)
+}
+
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn sub(a: __m512d, b: __m512d) -> __m512d {
+    _mm512_sub_pd(a, b)
+}
+
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn mul(a: __m512d, b: __m512d) -> __m512d {
+    _mm512_mul_pd(a, b)
+}
+
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn div(a: __m512d, b: __m512d) -> __m512d {
+    _mm512_div_pd(a, b)
+}
+
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn set(a: f64) -> __m512d {
+    _mm512_set1_pd(a)
+}
+
+/// A vector per lane.
+#[derive(Clone, Copy)]
+struct W3 {
+    x: __m512d,
+    y: __m512d,
+    z: __m512d,
+}
+
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn add3(a: W3, b: W3) -> W3 {
+    W3 {
+        x: _mm512_add_pd(a.x, b.x),
+        y: _mm512_add_pd(a.y, b.y),
+        z: _mm512_add_pd(a.z, b.z),
+    }
+}
+
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn sub3(a: W3, b: W3) -> W3 {
+    W3 {
+        x: _mm512_sub_pd(a.x, b.x),
+        y: _mm512_sub_pd(a.y, b.y),
+        z: _mm512_sub_pd(a.z, b.z),
+    }
+}
+
+/// `a * s` per component.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn scale3(a: W3, s: __m512d) -> W3 {
+    W3 {
+        x: _mm512_mul_pd(a.x, s),
+        y: _mm512_mul_pd(a.y, s),
+        z: _mm512_mul_pd(a.z, s),
+    }
+}
+
+/// `a / s` per component (a division, as nalgebra's, not a reciprocal).
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn div3(a: W3, s: __m512d) -> W3 {
+    W3 {
+        x: _mm512_div_pd(a.x, s),
+        y: _mm512_div_pd(a.y, s),
+        z: _mm512_div_pd(a.z, s),
+    }
+}
+
+/// `-a` (the sign bit flipped, as scalar negation).
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn neg3(a: W3) -> W3 {
+    W3 {
+        x: neg(a.x),
+        y: neg(a.y),
+        z: neg(a.z),
+    }
+}
+
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn neg(a: __m512d) -> __m512d {
+    _mm512_xor_pd(a, _mm512_set1_pd(-0.0))
+}
+
+/// `(a.x b.x + a.y b.y) + a.z b.z`: nalgebra's order.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn dot3(a: W3, b: W3) -> __m512d {
+    let xy = _mm512_add_pd(_mm512_mul_pd(a.x, b.x), _mm512_mul_pd(a.y, b.y));
+    _mm512_add_pd(xy, _mm512_mul_pd(a.z, b.z))
+}
+
+/// nalgebra's cross product, term for term.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn cross3(a: W3, b: W3) -> W3 {
+    W3 {
+        x: sub(mul(a.y, b.z), mul(a.z, b.y)),
+        y: sub(mul(a.z, b.x), mul(a.x, b.z)),
+        z: sub(mul(a.x, b.y), mul(a.y, b.x)),
+    }
+}
+
+/// `a` in the lanes of `mask`, else `b`.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn select3(mask: __mmask8, a: W3, b: W3) -> W3 {
+    W3 {
+        x: _mm512_mask_blend_pd(mask, b.x, a.x),
+        y: _mm512_mask_blend_pd(mask, b.y, a.y),
+        z: _mm512_mask_blend_pd(mask, b.z, a.z),
+    }
+}
+
+/// `a` in the lanes of `mask`, else +0.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn keep3(mask: __mmask8, a: W3) -> W3 {
+    W3 {
+        x: _mm512_maskz_mov_pd(mask, a.x),
+        y: _mm512_maskz_mov_pd(mask, a.y),
+        z: _mm512_maskz_mov_pd(mask, a.z),
+    }
+}
+
+/// The vectors `base[idx]` of the lanes of `valid` (others +0).
+///
+/// # Safety
+/// AVX-512F; every valid lane's `idx` (already times 3) below `3 len` of the
+/// V3 array at `base`.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+unsafe fn gather3(base: *const f64, idx3: __m256i, valid: __mmask8) -> W3 {
+    let z = _mm512_setzero_pd();
+    // SAFETY: the caller's contract; lanes off `valid` are not read.
+    unsafe {
+        W3 {
+            x: _mm512_mask_i32gather_pd::<8>(z, valid, idx3, base),
+            y: _mm512_mask_i32gather_pd::<8>(z, valid, idx3, base.add(1)),
+            z: _mm512_mask_i32gather_pd::<8>(z, valid, idx3, base.add(2)),
+        }
+    }
+}
+
+/// The numbers `base[idx]` of the lanes of `valid` (others +0).
+///
+/// # Safety
+/// AVX-512F; every valid lane's `idx` below the length of the array at `base`.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+unsafe fn gather1(base: *const f64, idx: __m256i, valid: __mmask8) -> __m512d {
+    // SAFETY: the caller's contract; lanes off `valid` are not read.
+    unsafe { _mm512_mask_i32gather_pd::<8>(_mm512_setzero_pd(), valid, idx, base) }
+}
+/// Stores the lanes of `a` into `to[g..g + 8]`.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn put(to: &mut [f64; CHUNK], g: usize, a: __m512d) {
+    let to = &mut to[g..g + LANES];
+    // SAFETY: `to` holds eight f64; an unaligned store.
+    unsafe { _mm512_storeu_pd(to.as_mut_ptr(), a) }
+}
+
+/// Stores the lanes of `a` into `to[c][g..g + 8]` by component.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn put3(to: &mut [[f64; CHUNK]; 3], g: usize, a: W3) {
+    put(&mut to[0], g, a.x);
+    put(&mut to[1], g, a.y);
+    put(&mut to[2], g, a.z);
+}
+
+/// Bit `s` set where the spheres of slot `s` of a chunk (owner `owner[s]`,
+/// partner `jj[s]`) touch: the scalar kernel's `!(dist2 >= rs²)`.
+///
+/// # Safety
+/// The processor has AVX-512F, AVX-512DQ and AVX2; every owner and partner
+/// index is below the length `n` of every particle array of `st`, `3 n`
+/// fits an i32, and there are at most 64 of each.
+#[target_feature(enable = "avx512f,avx512dq,avx2")]
+unsafe fn triage(st: &KernelState, owner: &[u32], jj: &[u32]) -> u64 {
+    let mut mask = 0u64;
+    let x = st.position.as_ptr().cast::<f64>();
+    let rad = st.radius.as_ptr();
+    let (mut ib, mut jb) = ([0u32; LANES], [0u32; LANES]);
+    for g in (0..owner.len()).step_by(LANES) {
+        let m = LANES.min(owner.len() - g);
+        let valid = ((1u32 << m) - 1) as __mmask8;
+        ib[..m].copy_from_slice(&owner[g..g + m]);
+        jb[..m].copy_from_slice(&jj[g..g + m]);
+        // SAFETY: the function's contract; lanes off `valid` are not gathered.
+        let mask8 = unsafe {
+            let ii = _mm256_loadu_si256(ib.as_ptr().cast());
+            let jv = _mm256_loadu_si256(jb.as_ptr().cast());
+            let (i3, j3) = (times3(ii), times3(jv));
+            let d = sub3(gather3(x, i3, valid), gather3(x, j3, valid));
+            let rs = add(gather1(rad, ii, valid), gather1(rad, jv, valid));
+            _mm512_mask_cmp_pd_mask::<_CMP_NGE_UQ>(valid, dot3(d, d), mul(rs, rs))
+        };
+        mask |= (mask8 as u64) << g;
+    }
+    mask
+}
+
+/// `3 i` in each 32-bit lane.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq,avx2")]
+fn times3(i: __m256i) -> __m256i {
+    _mm256_add_epi32(i, _mm256_add_epi32(i, i))
+}
+
+/// The scalar kernel's [`super::kernel::pair_input`],
+/// [`super::hertz_mindlin::Hertz::normal`] and
+/// [`super::kernel::evaluate_with`] with
+/// [`super::friction::coulomb_force_with`] for the touching slots
+/// `g..g + 8` of `t` (fewer at its end), into entries `g..` of `r`.
+///
+/// # Safety
+/// The processor has AVX-512F, AVX-512DQ and AVX2; every owner and partner
+/// index of `t` is below the length `n` of every particle array of `st`,
+/// `3 n` and `3 hist.len()` fit an i32, every slot is below `hist.len()`, and
+/// `g + 8 ≤ CHUNK`.
+#[target_feature(enable = "avx512f,avx512dq,avx2")]
+unsafe fn lanes8<const ENERGY: bool>(
+    st: &KernelState,
+    hist: &[V3],
+    t: &Touching,
+    g: usize,
+    law: &Law,
+    r: &mut Lanes,
+) {
+    let valid = ((1u32 << LANES.min(t.len - g)) - 1) as __mmask8;
+    let zero = _mm512_setzero_pd();
+    let half = set(0.5);
+    let dt = set(law.dt);
+    let load = |a: &[u32; CHUNK + LANES]| {
+        let a = &a[g..g + LANES];
+        // SAFETY: eight u32 (an unaligned load).
+        unsafe { _mm256_loadu_si256(a.as_ptr().cast()) }
+    };
+    let (ii, jj, kk) = (load(&t.ii), load(&t.jj), load(&t.slot));
+    let (i3, j3, k3) = (times3(ii), times3(jj), times3(kk));
+    let v3 = |a: &[V3]| a.as_ptr().cast::<f64>();
+    // SAFETY: the function's contract (indices below n and `hist.len()`);
+    // lanes off `valid` are not gathered.
+    let (xi, xj, vi, vj, wi, wj, vhi, vhj, whi, whj, ri, rj, mi, mj, h) = unsafe {
+        (
+            gather3(v3(st.position), i3, valid),
+            gather3(v3(st.position), j3, valid),
+            gather3(v3(st.velocity), i3, valid),
+            gather3(v3(st.velocity), j3, valid),
+            gather3(v3(st.angular_velocity), i3, valid),
+            gather3(v3(st.angular_velocity), j3, valid),
+            gather3(v3(st.velocity_half), i3, valid),
+            gather3(v3(st.velocity_half), j3, valid),
+            gather3(v3(st.angular_velocity_half), i3, valid),
+            gather3(v3(st.angular_velocity_half), j3, valid),
+            gather1(st.radius.as_ptr(), ii, valid),
+            gather1(st.radius.as_ptr(), jj, valid),
+            gather1(st.mass.as_ptr(), ii, valid),
+            gather1(st.mass.as_ptr(), jj, valid),
+            gather3(v3(hist), k3, valid),
+        )
+    };
+    // Geometry (pair_input); every valid lane touches.
+    let d = sub3(xi, xj);
+    let dist2 = dot3(d, d);
+    let rs = add(ri, rj);
+    let dist = _mm512_sqrt_pd(dist2);
+    let n = div3(d, dist);
+    let delta = sub(rs, dist);
+    let r_star = div(mul(ri, rj), rs);
+    let m_star = div(mul(mi, mj), add(mi, mj));
+    let a_i = sub(ri, mul(half, delta));
+    let a_j = sub(rj, mul(half, delta));
+    let v_rel = sub3(vi, vj);
+    let v_half = sub3(vhi, vhj);
+    // Hertz normal terms.
+    let aux = _mm512_sqrt_pd(mul(r_star, delta));
+    let s_n = mul(set(law.e2), aux);
+    let f_el = mul(mul(set(2.0 / 3.0), s_n), delta);
+    let eta_n = mul(set(law.damping), _mm512_sqrt_pd(mul(s_n, m_star)));
+    let v_n = dot3(v_rel, n);
+    // `f64::max(x, 0)` and `vmaxpd(x, 0)` agree but on x = −0 or NaN, which
+    // a touching lane never holds (F_e > 0, δ > 0).
+    let f_n = _mm512_max_pd(sub(f_el, mul(eta_n, v_n)), zero);
+    let damp_n = mul(mul(sub(f_el, f_n), v_n), dt);
+    // The springs' stiffness change (Hertz::stiffness_change).
+    let growth = mul(neg(dot3(v_half, n)), dt);
+    let ratio = div(_mm512_max_pd(sub(delta, growth), zero), delta);
+    let s_change = sub(set(1.0), _mm512_sqrt_pd(ratio));
+    // Slip velocities at the full and at the half step.
+    let tangential = |v: W3, wa: W3, wb: W3| {
+        let arm = add3(scale3(wa, a_i), scale3(wb, a_j));
+        let v_c = sub3(v, cross3(arm, n));
+        sub3(v_c, scale3(n, dot3(v_c, n)))
+    };
+    let v_t = tangential(v_rel, wi, wj);
+    let v_t_half = tangential(v_half, whi, whj);
+    let s_t = mul(set(law.g8), aux);
+    let eta_t = mul(eta_n, set(law.damping_tn));
+    // The spring rotated into the tangent plane (rotate_into_plane).
+    let hn = dot3(h, n);
+    let old2 = dot3(h, h);
+    let flat = sub3(h, scale3(n, hn));
+    let new2 = dot3(flat, flat);
+    let grown = scale3(flat, _mm512_sqrt_pd(div(old2, new2)));
+    let kept = select3(_mm512_cmp_pd_mask::<_CMP_GT_OQ>(new2, zero), grown, flat);
+    let xi_t = select3(_mm512_cmp_pd_mask::<_CMP_NEQ_UQ>(hn, zero), kept, h);
+    // Coulomb (coulomb_force_with).
+    let old_stored = mul(mul(half, s_t), dot3(xi_t, xi_t));
+    let change = mul(old_stored, s_change);
+    let xi_t = add3(xi_t, scale3(v_t_half, dt));
+    let trial = sub3(scale3(xi_t, neg(s_t)), scale3(v_t, eta_t));
+    let t2 = dot3(trial, trial);
+    let cap = mul(set(law.friction), f_n);
+    let slide = _mm512_mask_cmp_pd_mask::<_CMP_GT_OQ>(valid, t2, mul(cap, cap));
+    let damp_t = mul(mul(eta_t, dot3(v_t, v_t)), dt);
+    let stored_k = if ENERGY {
+        mul(mul(half, s_t), dot3(xi_t, xi_t))
+    } else {
+        zero
+    };
+    // The sliding branch, only where a lane slides.
+    let (f_t, spring, work, stored) = if slide != 0 {
+        let f_s = scale3(trial, div(cap, _mm512_sqrt_pd(t2)));
+        let positive = _mm512_cmp_pd_mask::<_CMP_GT_OQ>(s_t, zero);
+        let reset = keep3(positive, div3(neg3(f_s), s_t));
+        let stored_s = mul(mul(half, s_t), dot3(reset, reset));
+        let work = sub(mul(neg(dot3(f_s, v_t)), dt), sub(stored_s, old_stored));
+        (
+            select3(slide, f_s, trial),
+            select3(slide, reset, xi_t),
+            _mm512_maskz_mov_pd(slide, work),
+            _mm512_mask_blend_pd(slide, stored_k, stored_s),
+        )
+    } else {
+        (trial, xi_t, zero, stored_k)
+    };
+    let force = add3(scale3(n, f_n), f_t);
+    let nxf = neg3(cross3(n, f_t));
+    put3(&mut r.force, g, force);
+    put3(&mut r.t_i, g, scale3(nxf, a_i));
+    put3(&mut r.t_j, g, scale3(nxf, a_j));
+    put3(&mut r.spring, g, spring);
+    put(&mut r.delta, g, delta);
+    put(&mut r.r_min, g, _mm512_min_pd(ri, rj));
+    put(&mut r.damp_n, g, damp_n);
+    put(&mut r.change, g, change);
+    put(&mut r.work, g, work);
+    put(&mut r.damp_t, g, _mm512_mask_blend_pd(slide, damp_t, zero));
+    if ENERGY {
+        put(&mut r.energy_n, g, mul(mul(set(0.4), f_el), delta));
+        put(&mut r.stored, g, stored);
+    }
+}
