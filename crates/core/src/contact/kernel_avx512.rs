@@ -560,6 +560,72 @@ fn times3(i: __m256i) -> __m256i {
     _mm256_add_epi32(i, _mm256_add_epi32(i, i))
 }
 
+/// Each lane's owner's centre, velocity, spin, half-step velocity and
+/// spin, radius and mass.
+type Owners = (W3, W3, W3, W3, W3, __m512d, __m512d);
+
+/// [`Owners`] by gathers (`i3`: three times the owner indices `ii`).
+///
+/// # Safety
+/// AVX-512F/DQ and AVX2; every valid lane's owner below the length of every
+/// particle array of `st`.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq,avx2")]
+unsafe fn owners_gather(st: &KernelState, i3: __m256i, ii: __m256i, valid: __mmask8) -> Owners {
+    let v3 = |a: &[V3]| a.as_ptr().cast::<f64>();
+    // SAFETY: the caller's contract; lanes off `valid` are not read.
+    unsafe {
+        (
+            gather3(v3(st.position), i3, valid),
+            gather3(v3(st.velocity), i3, valid),
+            gather3(v3(st.angular_velocity), i3, valid),
+            gather3(v3(st.velocity_half), i3, valid),
+            gather3(v3(st.angular_velocity_half), i3, valid),
+            gather1(st.radius.as_ptr(), ii, valid),
+            gather1(st.mass.as_ptr(), ii, valid),
+        )
+    }
+}
+
+/// [`Owners`] of owners `i0..i0 + 5` (`ii`, any value in other lanes) from
+/// the particles `i0..i0 + 8`, loaded whole, by permutes.
+///
+/// # Safety
+/// AVX-512F/DQ and AVX2; `i0 + 8` at most the length of every particle
+/// array of `st`.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq,avx2")]
+unsafe fn owners_window(st: &KernelState, i0: usize, ii: __m256i) -> Owners {
+    let rel = _mm512_cvtepu32_epi64(_mm256_sub_epi32(ii, _mm256_set1_epi32(i0 as i32)));
+    let rel3 = _mm512_add_epi64(rel, _mm512_add_epi64(rel, rel));
+    let (c1, c2) = (_mm512_set1_epi64(1), _mm512_set1_epi64(2));
+    let (rel3y, rel3z) = (_mm512_add_epi64(rel3, c1), _mm512_add_epi64(rel3, c2));
+    // SAFETY: the caller's contract: 16 f64 from particle i0 of a V3 array
+    // (5⅓ particles) and 8 from a scalar array lie within particles
+    // `i0..i0 + 8`.
+    let window3 = |a: &[V3]| unsafe {
+        let p = a.as_ptr().add(i0).cast::<f64>();
+        let (lo, hi) = (_mm512_loadu_pd(p), _mm512_loadu_pd(p.add(LANES)));
+        W3 {
+            x: _mm512_permutex2var_pd(lo, rel3, hi),
+            y: _mm512_permutex2var_pd(lo, rel3y, hi),
+            z: _mm512_permutex2var_pd(lo, rel3z, hi),
+        }
+    };
+    // SAFETY: as above.
+    let window1 =
+        |a: &[f64]| unsafe { _mm512_permutexvar_pd(rel, _mm512_loadu_pd(a.as_ptr().add(i0))) };
+    (
+        window3(st.position),
+        window3(st.velocity),
+        window3(st.angular_velocity),
+        window3(st.velocity_half),
+        window3(st.angular_velocity_half),
+        window1(st.radius),
+        window1(st.mass),
+    )
+}
+
 /// The scalar kernel's [`super::kernel::pair_input`],
 /// [`super::hertz_mindlin::Hertz::normal`] and
 /// [`super::kernel::evaluate_with`] with
@@ -592,23 +658,33 @@ unsafe fn lanes8<const ENERGY: bool>(
     let (ii, jj, kk) = (load(&t.ii), load(&t.jj), load(&t.slot));
     let (i3, j3, k3) = (times3(ii), times3(jj), times3(kk));
     let v3 = |a: &[V3]| a.as_ptr().cast::<f64>();
+    // The owners of a group are few and consecutive (slot order): within
+    // eight particles of the first, their data come from two loads and a
+    // permute per component instead of a gather.
+    let (i0, i_last) = (
+        t.ii[g] as usize,
+        t.ii[g + LANES.min(t.len - g) - 1] as usize,
+    );
     // SAFETY: the function's contract (indices below n and `hist.len()`);
-    // lanes off `valid` are not gathered.
-    let (xi, xj, vi, vj, wi, wj, vhi, vhj, whi, whj, ri, rj, mi, mj, h) = unsafe {
+    // lanes off `valid` are not gathered; the window loads read particles
+    // `i0..i0 + 8` (16 f64 of a V3 array), below n.
+    let own = unsafe {
+        if i_last - i0 < 5 && i0 + LANES <= st.position.len() {
+            owners_window(st, i0, ii)
+        } else {
+            owners_gather(st, i3, ii, valid)
+        }
+    };
+    let (xi, vi, wi, vhi, whi, ri, mi) = own;
+    // SAFETY: as above.
+    let (xj, vj, wj, vhj, whj, rj, mj, h) = unsafe {
         (
-            gather3(v3(st.position), i3, valid),
             gather3(v3(st.position), j3, valid),
-            gather3(v3(st.velocity), i3, valid),
             gather3(v3(st.velocity), j3, valid),
-            gather3(v3(st.angular_velocity), i3, valid),
             gather3(v3(st.angular_velocity), j3, valid),
-            gather3(v3(st.velocity_half), i3, valid),
             gather3(v3(st.velocity_half), j3, valid),
-            gather3(v3(st.angular_velocity_half), i3, valid),
             gather3(v3(st.angular_velocity_half), j3, valid),
-            gather1(st.radius.as_ptr(), ii, valid),
             gather1(st.radius.as_ptr(), jj, valid),
-            gather1(st.mass.as_ptr(), ii, valid),
             gather1(st.mass.as_ptr(), jj, valid),
             gather3(v3(hist), k3, valid),
         )
