@@ -5,6 +5,8 @@
 //! neighbour update, contact detection, contact forces, gather, integrate,
 //! monitors.
 #![warn(missing_docs)]
+// The one exception, the AVX-512 contact kernel, allows it for itself.
+#![deny(unsafe_code)]
 
 pub mod bed;
 pub mod checkpoint;

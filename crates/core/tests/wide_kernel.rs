@@ -13,8 +13,8 @@ use soilpen_core::contact::{set_wide_kernel, wide_kernel_active};
 
 /// Frictional sand (μ 0.5, restitution 0.5, no rolling) in an open sand box:
 /// one law class with one pair, the wide kernel's class.
-fn scene_text() -> String {
-    simulation(1.0, Some(2.0e-6), None, 1)
+fn scene_text(threads: usize) -> String {
+    simulation(1.0, Some(2.0e-6), None, threads)
         + &material("sand", 1.0e8, 0.3, 2650.0)
         + &hertz_mindlin("sand", "sand", 0.5, 0.5)
         + &open_box([0.03, 0.03, 0.1], "sand")
@@ -24,9 +24,9 @@ fn scene_text() -> String {
 /// energy books (kinetic, elastic, friction, damping) after the run.
 type State = (Vec<[u64; 3]>, Vec<[u64; 3]>, Vec<[u64; 3]>, u64, [u64; 4]);
 
-fn run(wide: bool) -> State {
+fn run(wide: bool, grains: usize, threads: usize) -> State {
     set_wide_kernel(wide);
-    let mut s = scene_from(&scene_text());
+    let mut s = scene_from(&scene_text(threads));
     // 1 mm grains 1.99 mm apart: every neighbour pair overlaps by 0.5 % of
     // the radius at the start, less the jitter (0.1 mm), so most candidates
     // touch and the fast ones (0.5 m/s) slide.
@@ -39,7 +39,7 @@ fn run(wide: bool) -> State {
         [0.03, 0.03, 0.03],
         1e-4,
         0.5,
-        2000,
+        grains,
         7,
     );
     let mut sim = sim(&s);
@@ -61,12 +61,14 @@ fn run(wide: bool) -> State {
 
 #[test]
 fn wide_kernel_matches_the_scalar_kernel_bit_for_bit() {
-    let scalar = run(false);
+    let scalar = run(false, 2000, 1);
     assert!(!wide_kernel_active());
-    let wide = run(true);
+    let wide = run(true, 2000, 1);
     let has = cfg!(target_arch = "x86_64") && {
         #[cfg(target_arch = "x86_64")]
-        let h = is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("avx512dq");
+        let h = is_x86_feature_detected!("avx512f")
+            && is_x86_feature_detected!("avx512dq")
+            && is_x86_feature_detected!("avx2");
         #[cfg(not(target_arch = "x86_64"))]
         let h = false;
         h
@@ -85,4 +87,15 @@ fn wide_kernel_matches_the_scalar_kernel_bit_for_bit() {
     assert!(scalar.2 == wide.2, "angular velocities differ");
     assert_eq!(scalar.3, wide.3, "rebuilds");
     assert_eq!(scalar.4, wide.4, "energy books");
+    // Small beds (a last block of a few particles, where the owners'
+    // window falls back to gathers, and chunk tails under eight slots) and
+    // two threads: the wide path on 2 threads against the scalar one on 1.
+    for (grains, threads) in [(1, 1), (9, 2), (263, 2), (700, 2)] {
+        let scalar = run(false, grains, 1);
+        let wide = run(true, grains, threads);
+        assert!(
+            scalar == wide,
+            "{grains} grains on {threads} threads differ"
+        );
+    }
 }

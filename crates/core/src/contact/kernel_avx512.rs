@@ -55,16 +55,21 @@ pub fn wide_kernel_active() -> bool {
         2 => false,
         _ => {
             let off = std::env::var_os("SOILPEN_SCALAR_KERNEL").is_some_and(|v| v == "1");
-            let on = !off && detected();
-            WIDE.store(if on { 1 } else { 2 }, Ordering::Relaxed);
-            on
+            let v = if !off && detected() { 1 } else { 2 };
+            // A `set_wide_kernel` made meanwhile on another thread wins.
+            match WIDE.compare_exchange(0, v, Ordering::Relaxed, Ordering::Relaxed) {
+                Ok(_) => v == 1,
+                Err(now) => now == 1,
+            }
         }
     }
 }
 
 /// Switches the AVX-512 kernel on (where the processor has it) or off, for
-/// every simulation of the process from its next step: the results are the
-/// same bit for bit, only the speed differs (for comparisons and tests).
+/// every simulation of the process, overriding `SOILPEN_SCALAR_KERNEL`: the
+/// results are the same bit for bit, only the speed differs (for
+/// comparisons and tests). The switch is read per block, so a change takes
+/// effect within the current step of a running simulation.
 pub fn set_wide_kernel(enabled: bool) {
     let on = enabled && detected();
     WIDE.store(if on { 1 } else { 2 }, Ordering::Relaxed);
@@ -115,6 +120,14 @@ pub(super) fn compute_block<const ENERGY: bool>(
         mass: &st.mass[..n],
         ..*st
     };
+    let (first, count) = (blk.first, blk.count);
+    // Owners and partners are indices below n: checked here (owners, once
+    // per block) and per chunk (partners), as the gathers do not check.
+    // (Before the slot arrays leave the block: a failed check leaves it whole.)
+    assert!(first + count <= n, "block beyond the particles");
+    let total = blk.offsets[count] as usize;
+    // The spring gathers index the slots as f64 triples in 32 bits.
+    assert!(total <= i32::MAX as usize / 3, "too many slots in a block");
     // The slot arrays are taken out of the block while its wall contacts
     // (which borrow the block) are evaluated, and put back at the end.
     let (mut hist_t, partner_v, offsets_v) = (
@@ -122,17 +135,10 @@ pub(super) fn compute_block<const ENERGY: bool>(
         std::mem::take(&mut blk.partner),
         std::mem::take(&mut blk.offsets),
     );
-    let (first, count) = (blk.first, blk.count);
-    // Owners and partners are indices below n: checked here (owners, once
-    // per block) and per chunk (partners), as the gathers do not check.
-    assert!(first + count <= n, "block beyond the particles");
     let offsets = &offsets_v[..count + 1];
-    let total = offsets[count] as usize;
     let hist = &mut hist_t[..total];
     let out = &mut out[..2 * total];
     let partner = &partner_v[..total];
-    // The spring gathers index the slots as f64 triples in 32 bits.
-    assert!(total <= i32::MAX as usize / 3, "too many slots in a block");
     let law = Law {
         e2: 2.0 * p.e_star,
         g8: 8.0 * p.g_star,
@@ -477,8 +483,8 @@ fn keep3(mask: __mmask8, a: W3) -> W3 {
 /// The vectors `base[idx]` of the lanes of `valid` (others +0).
 ///
 /// # Safety
-/// AVX-512F; every valid lane's `idx` (already times 3) below `3 len` of the
-/// V3 array at `base`.
+/// AVX-512F; every valid lane's `idx` is `3 j` with `j < len` of the
+/// non-empty V3 array at `base` (the lane reads `base[3j..3j + 3]`).
 #[inline]
 #[target_feature(enable = "avx512f,avx512dq")]
 unsafe fn gather3(base: *const f64, idx3: __m256i, valid: __mmask8) -> W3 {

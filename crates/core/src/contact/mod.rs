@@ -81,6 +81,7 @@ pub mod hertz_mindlin;
 pub mod history;
 pub mod kernel;
 #[cfg(target_arch = "x86_64")]
+#[allow(unsafe_code)]
 mod kernel_avx512;
 #[cfg(target_arch = "x86_64")]
 pub use kernel_avx512::{set_wide_kernel, wide_kernel_active};
