@@ -30,7 +30,9 @@
 //! `SOILPEN_SCALAR_KERNEL=1` in the environment (read once), or
 //! [`set_wide_kernel`]`(false)`, makes every block take the scalar path.
 
-use super::kernel::{note_overlap, store_sums, wall_contacts, BlockArgs, KernelState};
+use super::kernel::{
+    note_overlap, store_sums, wall_contacts, BlockArgs, ClassParams, KernelState,
+};
 use super::{ContactStats, V3};
 use crate::materials::PairParams;
 use crate::neighbors::verlet::ContactBlock;
@@ -106,7 +108,6 @@ pub(super) fn compute_block<const ENERGY: bool>(
     out: &mut [V3],
     (st, params, param_of, force, torque, flags): BlockArgs,
 ) {
-    type L = super::hertz_mindlin::Hertz;
     type T = super::friction::Coulomb;
     type R = super::rolling::NoRolling;
     let p = &params[0];
@@ -153,16 +154,6 @@ pub(super) fn compute_block<const ENERGY: bool>(
     // `l`: the particle whose sums are open; `o`: the owner cursor.
     let (mut l, mut o) = (0, 0);
     let single = (Some(p), params, param_of);
-    let own = |l: usize| {
-        let i = first + l;
-        let v = (
-            st.velocity[i],
-            st.angular_velocity[i],
-            st.radius[i],
-            st.mass[i],
-        );
-        (st.position[i], v)
-    };
     let mut owner = [0u32; CHUNK + LANES];
     let mut touching = Touching::default();
     let mut c0 = 0;
@@ -194,31 +185,38 @@ pub(super) fn compute_block<const ENERGY: bool>(
         // i32 (`applies`), at most CHUNK of them.
         let mask = unsafe { triage(st, &owner[..m], jj) };
         touching.collect(mask, c0, &owner[..m], jj);
+        // The chunk's records zeroed (the touching ones' are written by
+        // the lanes next); the apart slots' springs zeroed, not the
+        // touching ones' (the lanes read and write them).
+        zero(&mut out[2 * c0..2 * (c0 + m)]);
+        let mut apart = !mask & (u64::MAX >> (CHUNK - m));
+        while apart != 0 {
+            hist[c0 + apart.trailing_zeros() as usize] = V3::zeros();
+            apart &= apart - 1;
+        }
         for g in (0..touching.len).step_by(LANES) {
             // SAFETY: as above, and the touching slots are below `total`,
-            // the length of `hist` (`3 total` fits an i32: asserted above);
-            // `g + 8 ≤ CHUNK`.
-            unsafe { lanes8::<ENERGY>(st, hist, &touching, g, &law, &mut r) };
+            // the length of `hist` (`3 total` fits an i32: asserted above)
+            // and half that of `out`; `g + 8 ≤ CHUNK`.
+            unsafe { lanes8::<ENERGY>(st, (hist, out), &touching, g, &law, &mut r) };
         }
-        // Apart slots: zero records. Touching ones, in slot order: their
-        // records, books and sums, after the wall contacts and the sums of
-        // every particle before their owner.
-        out[2 * c0..2 * (c0 + m)].fill(V3::zeros());
-        hist[c0..c0 + m].fill(V3::zeros());
+        // The touching slots in slot order: their books and sums, after the
+        // wall contacts and the sums of every particle before their owner.
+        // (The books in a copy `s` of `stats` that nothing borrows, so that
+        // it can stay in registers.)
+        let mut s = stats;
         for e in 0..touching.len {
-            let (k, i) = (touching.slot[e] as usize, touching.ii[e] as usize);
+            let i = touching.ii[e] as usize;
             while first + l < i {
-                let sums = (&mut fi, &mut ti);
-                wall_contacts::<L, T, R, ENERGY>(blk, l, st, single, own(l), sums, &mut stats);
+                if blk.wall_offsets[l] != blk.wall_offsets[l + 1] {
+                    (fi, ti, s) = walls::<ENERGY>(blk, l, st, single, (fi, ti, s));
+                }
                 store_sums::<T, R>((fi, ti), (force, torque), l, flags);
                 (fi, ti) = (V3::zeros(), V3::zeros());
                 l += 1;
             }
             let v = |a: &[[f64; CHUNK]; 3]| V3::new(a[0][e], a[1][e], a[2][e]);
-            let f = v(&r.force);
-            out[2 * k] = f;
-            out[2 * k + 1] = v(&r.t_j);
-            hist[k] = v(&r.spring);
+            let stats = &mut s;
             if ENERGY {
                 stats.elastic += r.energy_n[e];
             }
@@ -232,21 +230,61 @@ pub(super) fn compute_block<const ENERGY: bool>(
                 stats.elastic += r.stored[e];
             }
             stats.contacts += 1;
-            note_overlap(&mut stats, r.delta[e], r.r_min[e], i);
-            fi += f;
+            note_overlap(stats, r.delta[e], r.r_min[e], i);
+            fi += v(&r.force);
             ti += v(&r.t_i);
         }
+        stats = s;
         c0 += m;
     }
     while l < count {
-        let sums = (&mut fi, &mut ti);
-        wall_contacts::<L, T, R, ENERGY>(blk, l, st, single, own(l), sums, &mut stats);
+        (fi, ti, stats) = walls::<ENERGY>(blk, l, st, single, (fi, ti, stats));
         store_sums::<T, R>((fi, ti), (force, torque), l, flags);
         (fi, ti) = (V3::zeros(), V3::zeros());
         l += 1;
     }
     blk.stats = stats;
     (blk.hist_t, blk.partner, blk.offsets) = (hist_t, partner_v, offsets_v);
+}
+
+/// The wall contacts of block particle `l` (of the wide class) added to
+/// its sums `fi`, `ti` and to the books `stats`, which it returns: out of
+/// line and by value, as few particles have any, so that the slots' loop
+/// keeps its sums in registers.
+#[inline(never)]
+fn walls<const ENERGY: bool>(
+    blk: &mut ContactBlock,
+    l: usize,
+    st: &KernelState,
+    single: ClassParams,
+    (mut fi, mut ti, mut stats): (V3, V3, ContactStats),
+) -> (V3, V3, ContactStats) {
+    type L = super::hertz_mindlin::Hertz;
+    type T = super::friction::Coulomb;
+    type R = super::rolling::NoRolling;
+    let i = blk.first + l;
+    let own = (
+        st.position[i],
+        (
+            st.velocity[i],
+            st.angular_velocity[i],
+            st.radius[i],
+            st.mass[i],
+        ),
+    );
+    let sums = (&mut fi, &mut ti);
+    wall_contacts::<L, T, R, ENERGY>(blk, l, st, single, own, sums, &mut stats);
+    (fi, ti, stats)
+}
+
+/// Sets every component of `v` to +0 (as f64s: a `memset`, not a loop of
+/// 24-byte stores).
+#[inline]
+fn zero(v: &mut [V3]) {
+    // SAFETY: a V3 is three contiguous f64 (asserted at the top), so `v` is
+    // `3 v.len()` f64, of the same lifetime and exclusively borrowed.
+    let f = unsafe { std::slice::from_raw_parts_mut(v.as_mut_ptr().cast::<f64>(), 3 * v.len()) };
+    f.fill(0.0);
 }
 
 /// The pair numbers the lanes read (one material pair), with the scalar
@@ -298,14 +336,13 @@ impl Touching {
     }
 }
 
-/// What the touching slots of a chunk give, entry by entry (vectors by
-/// component). The friction and damping terms that the scalar kernel adds
-/// on one branch only are `+0` on the other.
+/// What the touching slots of a chunk give to the order-dependent sums,
+/// entry by entry (vectors by component; the records and springs go
+/// straight to the slots). The friction and damping terms that the scalar
+/// kernel adds on one branch only are `+0` on the other.
 struct Lanes {
     force: [[f64; CHUNK]; 3],
     t_i: [[f64; CHUNK]; 3],
-    t_j: [[f64; CHUNK]; 3],
-    spring: [[f64; CHUNK]; 3],
     delta: [f64; CHUNK],
     r_min: [f64; CHUNK],
     energy_n: [f64; CHUNK],
@@ -328,8 +365,6 @@ impl Lanes {
         Self {
             force: z3,
             t_i: z3,
-            t_j: z3,
-            spring: z3,
             delta: z,
             r_min: z,
             energy_n: z,
@@ -509,6 +544,38 @@ unsafe fn gather1(base: *const f64, idx: __m256i, valid: __mmask8) -> __m512d {
     // SAFETY: the caller's contract; lanes off `valid` are not read.
     unsafe { _mm512_mask_i32gather_pd::<8>(_mm512_setzero_pd(), valid, idx, base) }
 }
+/// Stores the vectors of the lanes of `valid` at `base[idx3]` (three f64).
+///
+/// # Safety
+/// AVX-512F; every valid lane's `idx3` is `3 k` with `k < len` of the V3
+/// array at `base`, writable.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+unsafe fn scatter3_32(base: *mut f64, idx3: __m256i, valid: __mmask8, a: W3) {
+    // SAFETY: the caller's contract; lanes off `valid` are not written.
+    unsafe {
+        _mm512_mask_i32scatter_pd::<8>(base, valid, idx3, a.x);
+        _mm512_mask_i32scatter_pd::<8>(base.add(1), valid, idx3, a.y);
+        _mm512_mask_i32scatter_pd::<8>(base.add(2), valid, idx3, a.z);
+    }
+}
+
+/// [`scatter3_32`] with 64-bit offsets.
+///
+/// # Safety
+/// AVX-512F; every valid lane's `idx` is an offset of `base` with three
+/// writable f64 from it.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+unsafe fn scatter3_64(base: *mut f64, idx: __m512i, valid: __mmask8, a: W3) {
+    // SAFETY: the caller's contract; lanes off `valid` are not written.
+    unsafe {
+        _mm512_mask_i64scatter_pd::<8>(base, valid, idx, a.x);
+        _mm512_mask_i64scatter_pd::<8>(base.add(1), valid, idx, a.y);
+        _mm512_mask_i64scatter_pd::<8>(base.add(2), valid, idx, a.z);
+    }
+}
+
 /// Stores the lanes of `a` into `to[g..g + 8]`.
 #[inline]
 #[target_feature(enable = "avx512f,avx512dq")]
@@ -636,17 +703,19 @@ unsafe fn owners_window(st: &KernelState, i0: usize, ii: __m256i) -> Owners {
 /// [`super::hertz_mindlin::Hertz::normal`] and
 /// [`super::kernel::evaluate_with`] with
 /// [`super::friction::coulomb_force_with`] for the touching slots
-/// `g..g + 8` of `t` (fewer at its end), into entries `g..` of `r`.
+/// `g..g + 8` of `t` (fewer at its end): each slot `k`'s spring into
+/// `hist[k]`, its records into `out[2k]` (the force) and `out[2k + 1]` (the
+/// partner's torque), the terms of the sums into entries `g..` of `r`.
 ///
 /// # Safety
 /// The processor has AVX-512F, AVX-512DQ and AVX2; every owner and partner
 /// index of `t` is below the length `n` of every particle array of `st`,
-/// `3 n` and `3 hist.len()` fit an i32, every slot is below `hist.len()`, and
-/// `g + 8 ≤ CHUNK`.
+/// `3 n` and `3 hist.len()` fit an i32, every slot is below `hist.len()`,
+/// `out.len() ≥ 2 hist.len()`, and `g + 8 ≤ CHUNK`.
 #[target_feature(enable = "avx512f,avx512dq,avx2")]
 unsafe fn lanes8<const ENERGY: bool>(
     st: &KernelState,
-    hist: &[V3],
+    (hist, out): (&mut [V3], &mut [V3]),
     t: &Touching,
     g: usize,
     law: &Law,
@@ -664,6 +733,7 @@ unsafe fn lanes8<const ENERGY: bool>(
     let (ii, jj, kk) = (load(&t.ii), load(&t.jj), load(&t.slot));
     let (i3, j3, k3) = (times3(ii), times3(jj), times3(kk));
     let v3 = |a: &[V3]| a.as_ptr().cast::<f64>();
+    let v3m = |a: &mut [V3]| a.as_mut_ptr().cast::<f64>();
     // The owners of a group are few and consecutive (slot order): within
     // eight particles of the first, their data come from two loads and a
     // permute per component instead of a gather.
@@ -774,8 +844,17 @@ unsafe fn lanes8<const ENERGY: bool>(
     let nxf = neg3(cross3(n, f_t));
     put3(&mut r.force, g, force);
     put3(&mut r.t_i, g, scale3(nxf, a_i));
-    put3(&mut r.t_j, g, scale3(nxf, a_j));
-    put3(&mut r.spring, g, spring);
+    // The records at f64 `6k` (64-bit offsets: `6 total` may pass an i32).
+    let k6 = _mm512_cvtepu32_epi64(_mm256_add_epi32(k3, k3));
+    // SAFETY: the function's contract: slot k's spring is f64 `3k..3k + 3`
+    // of `hist`, its records `6k..6k + 6` of `out`; lanes off `valid` are
+    // not written.
+    unsafe {
+        scatter3_32(v3m(hist), k3, valid, spring);
+        let o = out.as_mut_ptr().cast::<f64>();
+        scatter3_64(o, k6, valid, force);
+        scatter3_64(o.add(3), k6, valid, scale3(nxf, a_j));
+    }
     put(&mut r.delta, g, delta);
     put(&mut r.r_min, g, _mm512_min_pd(ri, rj));
     put(&mut r.damp_n, g, damp_n);
