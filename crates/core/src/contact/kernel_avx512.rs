@@ -30,9 +30,7 @@
 //! `SOILPEN_SCALAR_KERNEL=1` in the environment (read once), or
 //! [`set_wide_kernel`]`(false)`, makes every block take the scalar path.
 
-use super::kernel::{
-    note_overlap, store_sums, wall_contacts, BlockArgs, ClassParams, KernelState,
-};
+use super::kernel::{note_overlap, store_sums, wall_contacts, BlockArgs, ClassParams, KernelState};
 use super::{ContactStats, V3};
 use crate::materials::PairParams;
 use crate::neighbors::verlet::ContactBlock;
@@ -99,10 +97,11 @@ const CHUNK: usize = 64;
 /// same sums, records, histories and stats as the scalar block kernel, bit
 /// for bit. Only where [`applies`] said so.
 ///
-/// Per chunk of slots: which pairs touch (eight slots per test), the
-/// touching slots compacted and evaluated eight at a time, the chunk's
-/// records zeroed, then the touching slots in order write their records and
-/// add their terms; each particle's wall contacts follow its last slot.
+/// Per chunk of slots: which pairs touch (eight slots per test), the apart
+/// slots' records and springs zeroed, the touching slots compacted and
+/// evaluated eight at a time (the lanes scatter their records and springs),
+/// then the touching slots in order add their terms; each particle's wall
+/// contacts follow its last slot.
 pub(super) fn compute_block<const ENERGY: bool>(
     blk: &mut ContactBlock,
     out: &mut [V3],
@@ -185,13 +184,12 @@ pub(super) fn compute_block<const ENERGY: bool>(
         // i32 (`applies`), at most CHUNK of them.
         let mask = unsafe { triage(st, &owner[..m], jj) };
         touching.collect(mask, c0, &owner[..m], jj);
-        // The chunk's records zeroed (the touching ones' are written by
-        // the lanes next); the apart slots' springs zeroed, not the
-        // touching ones' (the lanes read and write them).
-        zero(&mut out[2 * c0..2 * (c0 + m)]);
+        // The apart slots' records and springs zeroed (the lanes write the
+        // touching ones').
         let mut apart = !mask & (u64::MAX >> (CHUNK - m));
         while apart != 0 {
-            hist[c0 + apart.trailing_zeros() as usize] = V3::zeros();
+            let k = c0 + apart.trailing_zeros() as usize;
+            (out[2 * k], out[2 * k + 1], hist[k]) = (V3::zeros(), V3::zeros(), V3::zeros());
             apart &= apart - 1;
         }
         for g in (0..touching.len).step_by(LANES) {
@@ -275,16 +273,6 @@ fn walls<const ENERGY: bool>(
     let sums = (&mut fi, &mut ti);
     wall_contacts::<L, T, R, ENERGY>(blk, l, st, single, own, sums, &mut stats);
     (fi, ti, stats)
-}
-
-/// Sets every component of `v` to +0 (as f64s: a `memset`, not a loop of
-/// 24-byte stores).
-#[inline]
-fn zero(v: &mut [V3]) {
-    // SAFETY: a V3 is three contiguous f64 (asserted at the top), so `v` is
-    // `3 v.len()` f64, of the same lifetime and exclusively borrowed.
-    let f = unsafe { std::slice::from_raw_parts_mut(v.as_mut_ptr().cast::<f64>(), 3 * v.len()) };
-    f.fill(0.0);
 }
 
 /// The pair numbers the lanes read (one material pair), with the scalar
