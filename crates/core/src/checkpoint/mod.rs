@@ -34,9 +34,8 @@
 //!   catches a truncated or damaged file.
 //!
 //! A new component with evolving state (e.g. a new projectile kind)
-//! implements [`Checkpointable`] for its state and adds its section; until
-//! it does, [`crate::Simulation::checkpoint_support`] refuses checkpoints
-//! for it with [`CheckpointError::Unsupported`].
+//! implements [`Checkpointable`] for its state and adds its section
+//! (`crates/core/src/sim/checkpoint.rs`).
 
 pub mod codec;
 mod components;
@@ -107,9 +106,6 @@ pub enum CheckpointError {
     /// The checkpoint does not fit the assembled simulation (sizes, dt, sections).
     #[error("checkpoint does not fit this scene: {0}")]
     Mismatch(String),
-    /// A component has no state capture yet.
-    #[error("checkpoints are not available for {0} yet; set [output] checkpoint_interval = 0 (or leave it out)")]
-    Unsupported(String),
     /// Reading or writing the file failed.
     #[error("cannot {action} checkpoint {path}: {source}")]
     Io {

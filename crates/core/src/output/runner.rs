@@ -321,9 +321,6 @@ pub fn run(
     let clock = Instant::now();
     if let Some(d) = &plan.out_dir {
         prepare_output_dir(d)?;
-        if plan.checkpoint_interval.is_some() {
-            sim.checkpoint_support()?;
-        }
     }
     let mut rec = fresh_records(sim, plan)?;
     if let Some(s) = &mut rec.snaps {

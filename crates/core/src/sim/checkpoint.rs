@@ -11,7 +11,7 @@
 //! its trajectory record with the sampling clock) and, coupled to particles,
 //! `projectile.deformable.surface` (the coupling's candidates, histories
 //! and build reference, then the nodes' contact forces). A new projectile kind adds its
-//! own section and a line in [`Simulation::checkpoint_support`].
+//! own section.
 
 use super::Simulation;
 use crate::checkpoint::{CheckpointError, CheckpointFile, Checkpointable, Encoder};
@@ -30,15 +30,6 @@ impl Simulation {
         self.fingerprint
     }
 
-    /// Whether every component of this simulation can be checkpointed
-    /// (each evolving component needs its own state capture).
-    pub fn checkpoint_support(&self) -> Result<(), CheckpointError> {
-        // Every component has its capture: the particles (also a count
-        // grown by split grains, with their sibling exclusions), the rigid
-        // projectile, the deformable one and its coupling to particles.
-        Ok(())
-    }
-
     /// The sibling exclusions of a run whose grains split, else `None`.
     fn split_siblings(&self) -> Option<&crate::crushing::siblings::Siblings> {
         self.crushing
@@ -50,7 +41,6 @@ impl Simulation {
     /// The whole evolving state as a checkpoint (the run driver adds its
     /// own section before writing it).
     pub fn checkpoint(&self) -> Result<CheckpointFile, CheckpointError> {
-        self.checkpoint_support()?;
         let mut f = CheckpointFile::new(self.fingerprint, self.step, self.time);
         let mut e = Encoder::new();
         e.u64(self.step);
@@ -119,7 +109,6 @@ impl Simulation {
         f: &CheckpointFile,
         path: &std::path::Path,
     ) -> Result<(), CheckpointError> {
-        self.checkpoint_support()?;
         if f.fingerprint != self.fingerprint {
             return Err(CheckpointError::SceneChanged {
                 path: path.to_path_buf(),
