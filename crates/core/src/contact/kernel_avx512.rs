@@ -40,6 +40,13 @@ use std::sync::atomic::{AtomicU8, Ordering};
 /// The wide path's state: 0 not decided yet, 1 on, 2 off.
 static WIDE: AtomicU8 = AtomicU8::new(0);
 
+/// The law class this kernel evaluates.
+type L = super::hertz_mindlin::Hertz;
+/// Its tangential mode.
+type T = super::friction::Coulomb;
+/// Its rolling mode.
+type R = super::rolling::NoRolling;
+
 /// The slots of one group: the lanes of a register.
 const LANES: usize = 8;
 
@@ -107,8 +114,6 @@ pub(super) fn compute_block<const ENERGY: bool>(
     out: &mut [V3],
     (st, params, param_of, force, torque, flags): BlockArgs,
 ) {
-    type T = super::friction::Coulomb;
-    type R = super::rolling::NoRolling;
     let p = &params[0];
     let n = st.position.len();
     let st = &KernelState {
@@ -206,10 +211,7 @@ pub(super) fn compute_block<const ENERGY: bool>(
         for e in 0..touching.len {
             let i = touching.ii[e] as usize;
             while first + l < i {
-                if blk.wall_offsets[l] != blk.wall_offsets[l + 1] {
-                    (fi, ti, s) = walls::<ENERGY>(blk, l, st, single, (fi, ti, s));
-                }
-                store_sums::<T, R>((fi, ti), (force, torque), l, flags);
+                s = close::<ENERGY>(blk, l, st, single, (fi, ti, s), (force, torque), flags);
                 (fi, ti) = (V3::zeros(), V3::zeros());
                 l += 1;
             }
@@ -236,13 +238,31 @@ pub(super) fn compute_block<const ENERGY: bool>(
         c0 += m;
     }
     while l < count {
-        (fi, ti, stats) = walls::<ENERGY>(blk, l, st, single, (fi, ti, stats));
-        store_sums::<T, R>((fi, ti), (force, torque), l, flags);
+        stats = close::<ENERGY>(blk, l, st, single, (fi, ti, stats), (force, torque), flags);
         (fi, ti) = (V3::zeros(), V3::zeros());
         l += 1;
     }
     blk.stats = stats;
     (blk.hist_t, blk.partner, blk.offsets) = (hist_t, partner_v, offsets_v);
+}
+
+/// Closes block particle `l`: its wall contacts (if any) added to its sums
+/// `fi`, `ti` and the books `stats`, then the sums stored; returns the books.
+#[inline(always)]
+fn close<const ENERGY: bool>(
+    blk: &mut ContactBlock,
+    l: usize,
+    st: &KernelState,
+    single: ClassParams,
+    (mut fi, mut ti, mut stats): (V3, V3, ContactStats),
+    (force, torque): (&mut [V3], &mut [V3]),
+    flags: (bool, bool),
+) -> ContactStats {
+    if blk.wall_offsets[l] != blk.wall_offsets[l + 1] {
+        (fi, ti, stats) = walls::<ENERGY>(blk, l, st, single, (fi, ti, stats));
+    }
+    store_sums::<T, R>((fi, ti), (force, torque), l, flags);
+    stats
 }
 
 /// The wall contacts of block particle `l` (of the wide class) added to
@@ -257,9 +277,6 @@ fn walls<const ENERGY: bool>(
     single: ClassParams,
     (mut fi, mut ti, mut stats): (V3, V3, ContactStats),
 ) -> (V3, V3, ContactStats) {
-    type L = super::hertz_mindlin::Hertz;
-    type T = super::friction::Coulomb;
-    type R = super::rolling::NoRolling;
     let i = blk.first + l;
     let own = (
         st.position[i],
