@@ -22,6 +22,7 @@ import argparse
 import csv
 import os
 import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -96,6 +97,9 @@ def main() -> None:
     a = ap.parse_args()
     target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
     bench = a.bench or target / "release" / "examples" / "bench_bed"
+    for tool in ("lmp", "mpirun"):
+        if shutil.which(tool) is None:
+            sys.exit(f"{tool}: not found on PATH; install LAMMPS with MPI (Debian: apt-get install lammps)")
     if not bench.exists():
         sys.exit(f"{bench}: not found; build it: cargo build --release -p soilpen-core --example bench_bed")
     if not BED.exists():
