@@ -7,9 +7,16 @@
 //! `v_pred = v_{n+1/2} + (F_n/m + g) dt/2` (and `ω_pred` alike) rather than
 //! the half-step one: the damping force and the dissipation books are then
 //! time-centred to O(dt²) (with the half-step velocity, as in LAMMPS, the
-//! damping books are only first order: 1.8 % off at 10 steps per contact). Rotation is integrated only
-//! when some law can create torque. Every loop runs over fixed blocks in
-//! parallel; the only reductions are max/min, which do not depend on order.
+//! damping books are only first order: 1.8 % off at 10 steps per contact).
+//! Rotation is integrated only when some law can create torque. Every loop
+//! runs over fixed blocks in parallel; the only reductions are max/min,
+//! which do not depend on order.
+//!
+//! The closing kick uses the same forces as the next step's opening kick,
+//! so inside a run of steps that nothing observes in between the
+//! simulation may leave it to the next opening pass ([`kick_drift`] with
+//! `close`): one pass over the particle arrays instead of two, the same
+//! bits (see `Simulation::step_once`).
 
 use crate::contact::V3;
 use crate::neighbors::BLOCK;
@@ -121,18 +128,33 @@ struct OpenBlock<'a> {
     x0: &'a [V3],
 }
 
-/// The opening of a step, one pass per block: [`kick`] by `dt/2`, then
-/// [`drift`], then (if `rotation`) [`predict_rotation`]. Bit-identical to
-/// calling the three in turn (every operation is per particle, and the
-/// increment `(F/m + g) dt/2` of the kick is the one the prediction adds);
-/// one loop per block reads and writes each array once.
+/// What the opening pass found: the first internal particle whose velocity
+/// is not finite after the deferred closing kick (`closed`) and after the
+/// opening kick (`opened`), and what the drift saw.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct OpenReport {
+    /// After the last step's closing kick (only where it was deferred here).
+    pub closed: Option<usize>,
+    /// After this step's opening kick.
+    pub opened: Option<usize>,
+    /// The drift's displacements.
+    pub drift: DriftReport,
+}
+
+/// The opening of a step, one pass per block: with `close`, first the last
+/// step's closing [`kick`] by `dt/2` (deferred to here: the same forces,
+/// so the same increment), then [`kick`] by `dt/2`, then [`drift`], then
+/// (if `rotation`) [`predict_rotation`]. Bit-identical to calling them in
+/// turn (every operation is per particle, and the increment `(F/m + g) dt/2`
+/// of the kicks is the one the prediction adds); one loop per block reads
+/// and writes each array once.
 pub fn kick_drift(
     s: &mut ParticleStore,
     at_rebuild: &[V3],
     g: V3,
     dt: f64,
-    rotation: bool,
-) -> (Option<usize>, DriftReport) {
+    (rotation, close): (bool, bool),
+) -> OpenReport {
     let (bad, r) = (
         s.velocity.par_chunks_mut(BLOCK),
         s.angular_velocity.par_chunks_mut(BLOCK),
@@ -162,40 +184,49 @@ pub fn kick_drift(
                 a,
                 x0,
             };
-            let (bad, r) = open_block(blk, g, dt, c, rotation);
-            (bad.map(|l| c * BLOCK + l), r)
+            let r = open_block(blk, g, dt, c, (rotation, close));
+            let at = |l: Option<usize>| l.map(|l| c * BLOCK + l);
+            ((at(r.0), at(r.1)), r.2)
         })
         .reduce(
-            || (None, DriftReport::default()),
-            |a, b| (min_index(a.0, b.0), merge_drift(a.1, b.1)),
+            || ((None, None), DriftReport::default()),
+            |a, b| {
+                let bad = (min_index(a.0 .0, b.0 .0), min_index(a.0 .1, b.0 .1));
+                (bad, merge_drift(a.1, b.1))
+            },
         );
-    (bad, r.sqrt_distances())
-}
-
-/// [`kick_drift`] for block `c` ([`open_body`] for the scene's rotation).
-fn open_block(
-    b: OpenBlock,
-    g: V3,
-    dt: f64,
-    c: usize,
-    rotation: bool,
-) -> (Option<usize>, DriftReport) {
-    if rotation {
-        open_body::<true>(b, g, dt, c)
-    } else {
-        open_body::<false>(b, g, dt, c)
+    OpenReport {
+        closed: bad.0,
+        opened: bad.1,
+        drift: r.sqrt_distances(),
     }
 }
 
-/// [`kick_drift`] for block `c`: the first local index whose velocity is
-/// not finite, and the block's drift report (squared distances).
+/// One block's opening: the first local indices whose velocity is not
+/// finite after the closing and after the opening kick, and the block's
+/// drift report (squared distances).
+type OpenBlockReport = (Option<usize>, Option<usize>, DriftReport);
+
+/// [`kick_drift`] for block `c` ([`open_body`] for the scene's rotation and
+/// `close`).
+fn open_block(b: OpenBlock, g: V3, dt: f64, c: usize, rc: (bool, bool)) -> OpenBlockReport {
+    match rc {
+        (true, true) => open_body::<true, true>(b, g, dt, c),
+        (true, false) => open_body::<true, false>(b, g, dt, c),
+        (false, true) => open_body::<false, true>(b, g, dt, c),
+        (false, false) => open_body::<false, false>(b, g, dt, c),
+    }
+}
+
+/// [`kick_drift`] for block `c`, with rotation (`ROT`) and the deferred
+/// closing kick (`CLOSE`) folded at compile time.
 #[inline(always)]
-fn open_body<const ROT: bool>(
+fn open_body<const ROT: bool, const CLOSE: bool>(
     b: OpenBlock,
     g: V3,
     dt: f64,
     c: usize,
-) -> (Option<usize>, DriftReport) {
+) -> OpenBlockReport {
     let h = 0.5 * dt;
     let n = b.v.len();
     let (w, vp, wp, x) = (&mut b.w[..n], &mut b.vp[..n], &mut b.wp[..n], &mut b.x[..n]);
@@ -208,13 +239,16 @@ fn open_body<const ROT: bool>(
         &b.x0[..n],
     );
     let v = b.v;
-    let mut bad = None;
+    let (mut closed, mut bad) = (None, None);
     let mut r = DriftReport::default();
     for l in 0..n {
         let active = a[l];
         if ROT {
             let dw = t[l] * (ii[l] * h);
             if active {
+                if CLOSE {
+                    w[l] += dw;
+                }
                 w[l] += dw;
             }
             wp[l] = w[l] + dw;
@@ -225,6 +259,12 @@ fn open_body<const ROT: bool>(
             continue;
         }
         let dv = (f[l] * im[l] + g) * h;
+        if CLOSE {
+            v[l] += dv;
+            if closed.is_none() && !finite(&v[l]) {
+                closed = Some(l);
+            }
+        }
         v[l] += dv;
         if bad.is_none() && !finite(&v[l]) {
             bad = Some(l);
@@ -234,7 +274,7 @@ fn open_body<const ROT: bool>(
         x[l] += dx;
         r.note(&dx, &x[l], &x0[l], c * BLOCK + l);
     }
-    (bad, r)
+    (closed, bad, r)
 }
 
 fn min_index(a: Option<usize>, b: Option<usize>) -> Option<usize> {

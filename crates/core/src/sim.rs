@@ -3,7 +3,10 @@
 //! One step (see [`crate::integrate`]): kick → drift → guards on the motion →
 //! neighbour rebuild if some particle moved more than half the skin →
 //! contact forces (parallel, per-contact slots) → gather (fixed order) →
-//! kick → energy books and guards on the contacts.
+//! kick → energy books and guards on the contacts. Between two steps of one
+//! [`Simulation::step`] call that nothing observes, the closing kick is
+//! left to the next step's opening pass (the same arithmetic, one pass
+//! over the particles fewer).
 
 use crate::bed::BedReport;
 use crate::contact::history;
@@ -12,7 +15,7 @@ use crate::contact::{ContactStats, V3};
 use crate::crushing::Crushing;
 use crate::energy::{self, EnergyBooks, EnergyReport};
 use crate::guards::{At, Guards};
-use crate::integrate::{kick_block, kick_drift};
+use crate::integrate::{kick, kick_block, kick_drift};
 use crate::materials::{LawClass, MaterialTable};
 use crate::neighbors::cell_list::CellList;
 use crate::neighbors::exclusion::Exclusions;
@@ -81,6 +84,10 @@ pub struct Simulation {
     bed_report: Option<BedReport>,
     /// Scene fingerprint of the checkpoints ([`crate::checkpoint::fingerprint`]).
     fingerprint: [u8; 32],
+    /// The last step's closing half-kick of the particles is not applied
+    /// yet: the next opening pass does it ([`kick_drift`]), or
+    /// [`Self::settle`]. Never true between two [`Self::step`] calls.
+    close_pending: bool,
 }
 
 impl Simulation {
@@ -250,6 +257,7 @@ impl Simulation {
             deformable,
             bed_report,
             fingerprint,
+            close_pending: false,
         };
         if let Some(w) = s.time_step.warning.clone() {
             s.guards.note("time step", w);
@@ -276,11 +284,28 @@ impl Simulation {
     pub fn step(&mut self, n: u64) -> Result<(), EngineError> {
         let pool = self.pool.clone();
         pool.install(|| {
+            let mut done = Ok(());
             for k in 0..n {
-                self.step_once(k + 1 == n)?;
+                done = self.step_once(k + 1 == n);
+                if done.is_err() {
+                    break;
+                }
             }
-            Ok(())
+            // A guard abort after a deferred closing kick: the state of
+            // that step is kept, kicked.
+            self.settle();
+            done
         })
+    }
+
+    /// Applies a closing half-kick left to the next opening pass, if any
+    /// (bit for bit what the step's own closing kick would have done).
+    fn settle(&mut self) {
+        if std::mem::take(&mut self.close_pending) {
+            let h = 0.5 * self.time_step.dt;
+            // Its non-finite velocities were the abort's consequence, not news.
+            let _ = kick(&mut self.particles, self.gravity, h, self.rotation);
+        }
     }
 
     /// Runs until `simulation.duration`.
@@ -304,9 +329,16 @@ impl Simulation {
     fn step_once(&mut self, last: bool) -> Result<(), EngineError> {
         let dt = self.time_step.dt;
         let (g, rot) = (self.gravity, self.rotation);
-        let (bad_v, d) = kick_drift(&mut self.particles, &self.at_rebuild, g, dt, rot);
+        let close = std::mem::take(&mut self.close_pending);
+        let open = kick_drift(&mut self.particles, &self.at_rebuild, g, dt, (rot, close));
+        let (bad_v, d) = (open.opened, open.drift);
         // Counted before any early return: a later step must still see it.
         self.since_filter += d.max_step.0;
+        if let Some(i) = open.closed {
+            // The last step's closing kick, done here: its step reports it.
+            let id = self.particles.id[i] as usize;
+            return Err(self.guards.non_finite("velocity", id, self.at()).into());
+        }
         if let Some(pr) = &mut self.projectile {
             pr.kick(&g, 0.5 * dt);
         }
@@ -371,10 +403,17 @@ impl Simulation {
             fe.update_candidates(&self.particles, false);
         }
         let energy = last || self.step.is_multiple_of(ENERGY_CHECK_EVERY);
-        if let Some(i) = self.compute_forces(Some((g, 0.5 * dt)), energy) {
+        // The closing kick waits for the next opening pass where nothing
+        // reads the velocities in between: not on the last step of the
+        // call, nor on the energy checks, nor where a crush or an FE body
+        // acts on the particles after the contacts.
+        let defer = !last && !energy && self.crushing.is_none() && self.deformable.is_none();
+        let kick = (!defer).then_some((g, 0.5 * dt));
+        if let Some(i) = self.compute_forces(kick, energy) {
             let id = self.particles.id[i] as usize;
             return Err(self.guards.non_finite("velocity", id, at).into());
         }
+        self.close_pending = defer;
         if let Some(pr) = &mut self.projectile {
             pr.kick(&g, 0.5 * dt);
             pr.record(self.time);
