@@ -129,7 +129,7 @@ fn an_abort_inside_a_call_leaves_the_state_of_single_steps() {
     let at = abort_step(whole.step(100_000));
     // Not an energy-check step (every 16th), where the kick is not deferred.
     assert!(
-        at % 16 != 0,
+        !at.is_multiple_of(16),
         "the abort should fall on a deferring step ({at})"
     );
     let mut single = sim(&s);
