@@ -13,9 +13,10 @@
 //! as `sqrtsd`/`divsd` do. The scalar kernel's branches are masks here: both
 //! sides are computed and blended (the sliding side only where a lane
 //! slides). Per chunk of 64 slots of a block, a first pass finds the pairs
-//! that touch (eight slots per test), and the touching slots, compacted,
-//! are evaluated eight at a time (each lane with its own owner and
-//! partner); the order-dependent sums (each particle's force and torque,
+//! that touch (eight slots per test) and hands on their geometry, and the
+//! touching slots, compacted, are evaluated eight at a time (each lane with
+//! its own owner and partner; fewer than eight left wait for the next
+//! chunk's); the order-dependent sums (each particle's force and torque,
 //! the block's books, the largest overlap) are then added entry by entry in
 //! slot order by scalar code, as the scalar kernel adds them, with each
 //! particle's wall contacts after its particle contacts.
@@ -100,13 +101,19 @@ pub(super) fn applies(params: &[PairParams], n: usize) -> bool {
 /// touching ones at a time.
 const CHUNK: usize = 64;
 
+/// The entries of the per-chunk arrays: a chunk's touching slots after the
+/// fewer than eight carried from the chunk before (a group is always
+/// loaded and stored whole).
+const ROOM: usize = CHUNK + LANES;
+
 /// The block kernel of `<Hertz, Coulomb, NoRolling>` on the wide path: the
 /// same sums, records, histories and stats as the scalar block kernel, bit
 /// for bit. Only where [`applies`] said so.
 ///
-/// Per chunk of slots: which pairs touch (eight slots per test), the apart
-/// slots' records and springs zeroed, the touching slots compacted and
-/// evaluated eight at a time (the lanes scatter their records and springs),
+/// Per chunk of slots: which pairs touch (eight slots per test, with their
+/// geometry), the apart slots' records and springs zeroed, the touching
+/// slots compacted and evaluated eight at a time (a rest of fewer than
+/// eight with the next chunk's; the lanes scatter their records and springs),
 /// then the touching slots in order add their terms; each particle's wall
 /// contacts follow its last slot.
 pub(super) fn compute_block<const ENERGY: bool>(
@@ -153,12 +160,13 @@ pub(super) fn compute_block<const ENERGY: bool>(
         dt: st.dt,
     };
     let mut r = Lanes::new();
+    let mut reduced = [Reduced::default(); 2];
     let mut stats = ContactStats::default();
     let (mut fi, mut ti) = (V3::zeros(), V3::zeros());
     // `l`: the particle whose sums are open; `o`: the owner cursor.
     let (mut l, mut o) = (0, 0);
     let single = (Some(p), params, param_of);
-    let mut owner = [0u32; CHUNK + LANES];
+    let mut owner = [0u32; ROOM];
     let mut touching = Touching::default();
     let mut c0 = 0;
     while c0 < total {
@@ -187,8 +195,15 @@ pub(super) fn compute_block<const ENERGY: bool>(
         // the owners and partners of the chunk are below n, the length of
         // every particle array of `st` (the asserts above), `3 n` fits an
         // i32 (`applies`), at most CHUNK of them.
-        let mask = unsafe { triage(st, &owner[..m], jj) };
+        let mask = unsafe { triage(st, &owner[..m], jj, &mut touching) };
         touching.collect(mask, c0, &owner[..m], jj);
+        // Whole groups only, but at the block's end: the rest waits for
+        // the next chunk's touching slots.
+        let ready = if c0 + m == total {
+            touching.len
+        } else {
+            touching.len - touching.len % LANES
+        };
         // The apart slots' records and springs zeroed (the lanes write the
         // touching ones').
         let mut apart = !mask & (u64::MAX >> (CHUNK - m));
@@ -197,25 +212,25 @@ pub(super) fn compute_block<const ENERGY: bool>(
             (out[2 * k], out[2 * k + 1], hist[k]) = (V3::zeros(), V3::zeros(), V3::zeros());
             apart &= apart - 1;
         }
-        for g in (0..touching.len).step_by(LANES) {
+        for g in (0..ready).step_by(LANES) {
             // SAFETY: as above, and the touching slots are below `total`,
             // the length of `hist` (`3 total` fits an i32: asserted above)
-            // and half that of `out`; `g + 8 ≤ CHUNK`.
-            unsafe { lanes8::<ENERGY>(st, (hist, out), &touching, g, &law, &mut r) };
+            // and half that of `out`; `g + 8 ≤ ROOM` (`ready < ROOM`).
+            unsafe { lanes8::<ENERGY>(st, (hist, out), &touching, g, &law, &mut r, &mut reduced) };
         }
         // The touching slots in slot order: their books and sums, after the
         // wall contacts and the sums of every particle before their owner.
         // (The books in a copy `s` of `stats` that nothing borrows, so that
         // it can stay in registers.)
         let mut s = stats;
-        for e in 0..touching.len {
+        for e in 0..ready {
             let i = touching.ii[e] as usize;
             while first + l < i {
                 s = close::<ENERGY>(blk, l, st, single, (fi, ti, s), (force, torque), flags);
                 (fi, ti) = (V3::zeros(), V3::zeros());
                 l += 1;
             }
-            let v = |a: &[[f64; CHUNK]; 3]| V3::new(a[0][e], a[1][e], a[2][e]);
+            let v = |a: &[[f64; ROOM]; 3]| V3::new(a[0][e], a[1][e], a[2][e]);
             let stats = &mut s;
             if ENERGY {
                 stats.elastic += r.energy_n[e];
@@ -235,6 +250,7 @@ pub(super) fn compute_block<const ENERGY: bool>(
             ti += v(&r.t_i);
         }
         stats = s;
+        touching.carry(ready);
         c0 += m;
     }
     while l < count {
@@ -303,21 +319,35 @@ struct Law {
     dt: f64,
 }
 
-/// The touching slots of a chunk, compacted: slot, owner and partner
-/// (eight spare entries: a group of eight is always loaded whole).
+/// The touching slots of a chunk, compacted: slot, owner and partner, and
+/// the geometry the triage found for them; the first entries are those
+/// carried from the chunk before.
 struct Touching {
-    slot: [u32; CHUNK + LANES],
-    ii: [u32; CHUNK + LANES],
-    jj: [u32; CHUNK + LANES],
+    slot: [u32; ROOM],
+    ii: [u32; ROOM],
+    jj: [u32; ROOM],
+    /// `x_i − x_j` by component.
+    d: [[f64; ROOM]; 3],
+    /// `d · d`.
+    dist2: [f64; ROOM],
+    /// The owner's radius.
+    ri: [f64; ROOM],
+    /// The partner's radius.
+    rj: [f64; ROOM],
     len: usize,
 }
 
 impl Default for Touching {
     fn default() -> Self {
+        let z = [0.0; ROOM];
         Self {
-            slot: [0; CHUNK + LANES],
-            ii: [0; CHUNK + LANES],
-            jj: [0; CHUNK + LANES],
+            slot: [0; ROOM],
+            ii: [0; ROOM],
+            jj: [0; ROOM],
+            d: [z; 3],
+            dist2: z,
+            ri: z,
+            rj: z,
             len: 0,
         }
     }
@@ -325,10 +355,10 @@ impl Default for Touching {
 
 impl Touching {
     /// The slots of `mask` (bit `s`: slot `c0 + s`, owner `owner[s]`,
-    /// partner `jj[s]`), in order.
+    /// partner `jj[s]`), in order, after the carried entries.
     #[inline(always)]
     fn collect(&mut self, mut mask: u64, c0: usize, owner: &[u32], jj: &[u32]) {
-        let mut t = 0;
+        let mut t = self.len;
         while mask != 0 {
             let s = mask.trailing_zeros() as usize;
             self.slot[t] = (c0 + s) as u32;
@@ -339,6 +369,23 @@ impl Touching {
         }
         self.len = t;
     }
+
+    /// Entries `done..len` (fewer than eight) moved to the front, the
+    /// evaluated ones before them dropped.
+    #[inline(always)]
+    fn carry(&mut self, done: usize) {
+        let len = self.len;
+        self.slot.copy_within(done..len, 0);
+        self.ii.copy_within(done..len, 0);
+        self.jj.copy_within(done..len, 0);
+        for a in &mut self.d {
+            a.copy_within(done..len, 0);
+        }
+        self.dist2.copy_within(done..len, 0);
+        self.ri.copy_within(done..len, 0);
+        self.rj.copy_within(done..len, 0);
+        self.len = len - done;
+    }
 }
 
 /// What the touching slots of a chunk give to the order-dependent sums,
@@ -346,27 +393,27 @@ impl Touching {
 /// straight to the slots). The friction and damping terms that the scalar
 /// kernel adds on one branch only are `+0` on the other.
 struct Lanes {
-    force: [[f64; CHUNK]; 3],
-    t_i: [[f64; CHUNK]; 3],
-    delta: [f64; CHUNK],
-    r_min: [f64; CHUNK],
-    energy_n: [f64; CHUNK],
-    damp_n: [f64; CHUNK],
+    force: [[f64; ROOM]; 3],
+    t_i: [[f64; ROOM]; 3],
+    delta: [f64; ROOM],
+    r_min: [f64; ROOM],
+    energy_n: [f64; ROOM],
+    damp_n: [f64; ROOM],
     /// `old_stored · ΔS_t/S_t`, taken from friction.
-    change: [f64; CHUNK],
+    change: [f64; ROOM],
     /// Sliding: the friction work (sticking: `+0`).
-    work: [f64; CHUNK],
+    work: [f64; ROOM],
     /// Sticking: the tangential damping work (sliding: `+0`).
-    damp_t: [f64; CHUNK],
+    damp_t: [f64; ROOM],
     /// The stored tangential energy after the step.
-    stored: [f64; CHUNK],
+    stored: [f64; ROOM],
 }
 
 impl Lanes {
     /// All entries zero.
     fn new() -> Self {
-        let z3 = [[0.0; CHUNK]; 3];
-        let z = [0.0; CHUNK];
+        let z3 = [[0.0; ROOM]; 3];
+        let z = [0.0; ROOM];
         Self {
             force: z3,
             t_i: z3,
@@ -584,7 +631,7 @@ unsafe fn scatter3_64(base: *mut f64, idx: __m512i, valid: __mmask8, a: W3) {
 /// Stores the lanes of `a` into `to[g..g + 8]`.
 #[inline]
 #[target_feature(enable = "avx512f,avx512dq")]
-fn put(to: &mut [f64; CHUNK], g: usize, a: __m512d) {
+fn put(to: &mut [f64; ROOM], g: usize, a: __m512d) {
     let to = &mut to[g..g + LANES];
     // SAFETY: `to` holds eight f64; an unaligned store.
     unsafe { _mm512_storeu_pd(to.as_mut_ptr(), a) }
@@ -593,42 +640,126 @@ fn put(to: &mut [f64; CHUNK], g: usize, a: __m512d) {
 /// Stores the lanes of `a` into `to[c][g..g + 8]` by component.
 #[inline]
 #[target_feature(enable = "avx512f,avx512dq")]
-fn put3(to: &mut [[f64; CHUNK]; 3], g: usize, a: W3) {
+fn put3(to: &mut [[f64; ROOM]; 3], g: usize, a: W3) {
     put(&mut to[0], g, a.x);
     put(&mut to[1], g, a.y);
     put(&mut to[2], g, a.z);
 }
 
 /// Bit `s` set where the spheres of slot `s` of a chunk (owner `owner[s]`,
-/// partner `jj[s]`) touch: the scalar kernel's `!(dist2 >= rs²)`.
+/// partner `jj[s]`) touch: the scalar kernel's `!(dist2 >= rs²)`. The
+/// geometry of the touching slots (`d`, `dist2`, `ri`, `rj`) goes to the
+/// entries of `t` that [`Touching::collect`] gives them (slot order).
 ///
 /// # Safety
 /// The processor has AVX-512F, AVX-512DQ and AVX2; every owner and partner
 /// index is below the length `n` of every particle array of `st`, `3 n`
 /// fits an i32, and there are at most 64 of each.
 #[target_feature(enable = "avx512f,avx512dq,avx2")]
-unsafe fn triage(st: &KernelState, owner: &[u32], jj: &[u32]) -> u64 {
+unsafe fn triage(st: &KernelState, owner: &[u32], jj: &[u32], t: &mut Touching) -> u64 {
     let mut mask = 0u64;
+    // The entry of the next touching slot (after those carried).
+    let mut e = t.len;
     let x = st.position.as_ptr().cast::<f64>();
     let rad = st.radius.as_ptr();
+    let n = st.position.len();
     let (mut ib, mut jb) = ([0u32; LANES], [0u32; LANES]);
     for g in (0..owner.len()).step_by(LANES) {
         let m = LANES.min(owner.len() - g);
         let valid = ((1u32 << m) - 1) as __mmask8;
         ib[..m].copy_from_slice(&owner[g..g + m]);
         jb[..m].copy_from_slice(&jj[g..g + m]);
-        // SAFETY: the function's contract; lanes off `valid` are not gathered.
-        let mask8 = unsafe {
+        // SAFETY: the function's contract; lanes off `valid` are not
+        // gathered; the window reads particles `i0..i0 + 8`, below n.
+        let (mask8, d, dist2, ri, rj) = unsafe {
             let ii = _mm256_loadu_si256(ib.as_ptr().cast());
             let jv = _mm256_loadu_si256(jb.as_ptr().cast());
             let (i3, j3) = (times3(ii), times3(jv));
-            let d = sub3(gather3(x, i3, valid), gather3(x, j3, valid));
-            let rs = add(gather1(rad, ii, valid), gather1(rad, jv, valid));
-            _mm512_mask_cmp_pd_mask::<_CMP_NGE_UQ>(valid, dot3(d, d), mul(rs, rs))
+            // The owners, few and consecutive, from a window where they can.
+            let i0 = ib[0] as usize;
+            let (xi, ri) = if (ib[m - 1] as usize) - i0 < 5 && i0 + LANES <= n {
+                let w = Window::new(i0, ii);
+                (w.vectors(st.position), w.numbers(st.radius))
+            } else {
+                (gather3(x, i3, valid), gather1(rad, ii, valid))
+            };
+            let d = sub3(xi, gather3(x, j3, valid));
+            let rj = gather1(rad, jv, valid);
+            let rs = add(ri, rj);
+            let dist2 = dot3(d, d);
+            let mask8 = _mm512_mask_cmp_pd_mask::<_CMP_NGE_UQ>(valid, dist2, mul(rs, rs));
+            (mask8, d, dist2, ri, rj)
         };
+        // The touching lanes, compacted, to entries `e..` (eight stored:
+        // the next group overwrites the spare ones; `e ≤ g + 7`, so
+        // `e + 8 ≤ ROOM`).
+        let pack = |to: &mut [f64; ROOM], a: __m512d| {
+            put_at(to, e, _mm512_maskz_compress_pd(mask8, a));
+        };
+        pack(&mut t.d[0], d.x);
+        pack(&mut t.d[1], d.y);
+        pack(&mut t.d[2], d.z);
+        pack(&mut t.dist2, dist2);
+        pack(&mut t.ri, ri);
+        pack(&mut t.rj, rj);
+        e += mask8.count_ones() as usize;
         mask |= (mask8 as u64) << g;
     }
     mask
+}
+
+/// The last reduced value `a b / (a + b)` formed (the reduced radius or
+/// mass of a pair), with its operands: a group whose valid lanes all hold
+/// these operands (the same bits) has this quotient in every lane, and
+/// takes it without a divide (monodisperse beds).
+#[derive(Clone, Copy, Default)]
+struct Reduced {
+    /// Whether a quotient was formed yet.
+    known: bool,
+    a: u64,
+    b: u64,
+    q: f64,
+}
+
+impl Reduced {
+    /// `a b / (a + b)` in each lane (any value in lanes off `valid`).
+    #[inline]
+    #[target_feature(enable = "avx512f,avx512dq")]
+    fn of(&mut self, a: __m512d, b: __m512d, valid: __mmask8) -> __m512d {
+        let same = |x: __m512d, bits: u64| {
+            _mm512_mask_cmpeq_epi64_mask(
+                valid,
+                _mm512_castpd_si512(x),
+                _mm512_set1_epi64(bits as i64),
+            )
+        };
+        if self.known && same(a, self.a) & same(b, self.b) == valid {
+            return set(self.q);
+        }
+        let q = div(mul(a, b), add(a, b));
+        // Lane 0 is always valid.
+        (self.a, self.b) = (_mm512_cvtsd_f64(a).to_bits(), _mm512_cvtsd_f64(b).to_bits());
+        (self.q, self.known) = (_mm512_cvtsd_f64(q), true);
+        q
+    }
+}
+
+/// Stores the lanes of `a` into `to[e..e + 8]`.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn put_at(to: &mut [f64; ROOM], e: usize, a: __m512d) {
+    let to = &mut to[e..e + LANES];
+    // SAFETY: `to` holds eight f64; an unaligned store.
+    unsafe { _mm512_storeu_pd(to.as_mut_ptr(), a) }
+}
+
+/// The entries `g..g + 8` of `a` in the lanes of `valid` (others +0).
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn get(a: &[f64; ROOM], g: usize, valid: __mmask8) -> __m512d {
+    let a = &a[g..g + LANES];
+    // SAFETY: `a` holds eight f64; an unaligned load.
+    unsafe { _mm512_maskz_loadu_pd(valid, a.as_ptr()) }
 }
 
 /// `3 i` in each 32-bit lane.
@@ -638,9 +769,9 @@ fn times3(i: __m256i) -> __m256i {
     _mm256_add_epi32(i, _mm256_add_epi32(i, i))
 }
 
-/// Each lane's owner's centre, velocity, spin, half-step velocity and
-/// spin, radius and mass.
-type Owners = (W3, W3, W3, W3, W3, __m512d, __m512d);
+/// Each lane's owner's velocity, spin, half-step velocity and spin, and
+/// mass (its centre and radius come from the triage).
+type Owners = (W3, W3, W3, W3, __m512d);
 
 /// [`Owners`] by gathers (`i3`: three times the owner indices `ii`).
 ///
@@ -654,12 +785,10 @@ unsafe fn owners_gather(st: &KernelState, i3: __m256i, ii: __m256i, valid: __mma
     // SAFETY: the caller's contract; lanes off `valid` are not read.
     unsafe {
         (
-            gather3(v3(st.position), i3, valid),
             gather3(v3(st.velocity), i3, valid),
             gather3(v3(st.angular_velocity), i3, valid),
             gather3(v3(st.velocity_half), i3, valid),
             gather3(v3(st.angular_velocity_half), i3, valid),
-            gather1(st.radius.as_ptr(), ii, valid),
             gather1(st.mass.as_ptr(), ii, valid),
         )
     }
@@ -674,34 +803,75 @@ unsafe fn owners_gather(st: &KernelState, i3: __m256i, ii: __m256i, valid: __mma
 #[inline]
 #[target_feature(enable = "avx512f,avx512dq,avx2")]
 unsafe fn owners_window(st: &KernelState, i0: usize, ii: __m256i) -> Owners {
-    let rel = _mm512_cvtepu32_epi64(_mm256_sub_epi32(ii, _mm256_set1_epi32(i0 as i32)));
-    let rel3 = _mm512_add_epi64(rel, _mm512_add_epi64(rel, rel));
-    let (c1, c2) = (_mm512_set1_epi64(1), _mm512_set1_epi64(2));
-    let (rel3y, rel3z) = (_mm512_add_epi64(rel3, c1), _mm512_add_epi64(rel3, c2));
-    // SAFETY: the caller's contract: 16 f64 from particle i0 of a V3 array
-    // (5⅓ particles) and 8 from a scalar array lie within particles
-    // `i0..i0 + 8`.
-    let window3 = |a: &[V3]| unsafe {
-        let p = a.as_ptr().add(i0).cast::<f64>();
-        let (lo, hi) = (_mm512_loadu_pd(p), _mm512_loadu_pd(p.add(LANES)));
+    let w = Window::new(i0, ii);
+    // SAFETY: the caller's contract.
+    unsafe {
+        (
+            w.vectors(st.velocity),
+            w.vectors(st.angular_velocity),
+            w.vectors(st.velocity_half),
+            w.vectors(st.angular_velocity_half),
+            w.numbers(st.mass),
+        )
+    }
+}
+
+/// Particles `ii` (one per lane) of the eight from `i0`, read from two
+/// loads (one for numbers) and a permute per component instead of a
+/// gather: for lanes with `ii − i0 < 5` (any value in other lanes: theirs
+/// is then some particle of the window).
+#[derive(Clone, Copy)]
+struct Window {
+    i0: usize,
+    /// `ii − i0`.
+    rel: __m512i,
+    /// `3 (ii − i0) + c`, per component `c`.
+    rel3: [__m512i; 3],
+}
+
+impl Window {
+    /// The window of particles `i0..i0 + 8` for the lanes' particles `ii`.
+    #[inline]
+    #[target_feature(enable = "avx512f,avx512dq,avx2")]
+    fn new(i0: usize, ii: __m256i) -> Self {
+        let rel = _mm512_cvtepu32_epi64(_mm256_sub_epi32(ii, _mm256_set1_epi32(i0 as i32)));
+        let rel3 = _mm512_add_epi64(rel, _mm512_add_epi64(rel, rel));
+        let (c1, c2) = (_mm512_set1_epi64(1), _mm512_set1_epi64(2));
+        let rel3 = [rel3, _mm512_add_epi64(rel3, c1), _mm512_add_epi64(rel3, c2)];
+        Self { i0, rel, rel3 }
+    }
+
+    /// The lanes' `a[ii]`.
+    ///
+    /// # Safety
+    /// AVX-512F; `i0 + 8 ≤ a.len()` (the 16 f64 read, 5⅓ particles, lie
+    /// within the window).
+    #[inline]
+    #[target_feature(enable = "avx512f,avx512dq,avx2")]
+    unsafe fn vectors(&self, a: &[V3]) -> W3 {
+        // SAFETY: the caller's contract.
+        let (lo, hi) = unsafe {
+            let p = a.as_ptr().add(self.i0).cast::<f64>();
+            (_mm512_loadu_pd(p), _mm512_loadu_pd(p.add(LANES)))
+        };
         W3 {
-            x: _mm512_permutex2var_pd(lo, rel3, hi),
-            y: _mm512_permutex2var_pd(lo, rel3y, hi),
-            z: _mm512_permutex2var_pd(lo, rel3z, hi),
+            x: _mm512_permutex2var_pd(lo, self.rel3[0], hi),
+            y: _mm512_permutex2var_pd(lo, self.rel3[1], hi),
+            z: _mm512_permutex2var_pd(lo, self.rel3[2], hi),
         }
-    };
-    // SAFETY: as above.
-    let window1 =
-        |a: &[f64]| unsafe { _mm512_permutexvar_pd(rel, _mm512_loadu_pd(a.as_ptr().add(i0))) };
-    (
-        window3(st.position),
-        window3(st.velocity),
-        window3(st.angular_velocity),
-        window3(st.velocity_half),
-        window3(st.angular_velocity_half),
-        window1(st.radius),
-        window1(st.mass),
-    )
+    }
+
+    /// The lanes' `a[ii]`.
+    ///
+    /// # Safety
+    /// AVX-512F; `i0 + 8 ≤ a.len()`.
+    #[inline]
+    #[target_feature(enable = "avx512f,avx512dq,avx2")]
+    unsafe fn numbers(&self, a: &[f64]) -> __m512d {
+        // SAFETY: the caller's contract.
+        let w = unsafe { _mm512_loadu_pd(a.as_ptr().add(self.i0)) };
+        _mm512_permutexvar_pd(self.rel, w)
+    }
 }
 
 /// The scalar kernel's [`super::kernel::pair_input`],
@@ -716,7 +886,7 @@ unsafe fn owners_window(st: &KernelState, i0: usize, ii: __m256i) -> Owners {
 /// The processor has AVX-512F, AVX-512DQ and AVX2; every owner and partner
 /// index of `t` is below the length `n` of every particle array of `st`,
 /// `3 n` and `3 hist.len()` fit an i32, every slot is below `hist.len()`,
-/// `out.len() ≥ 2 hist.len()`, and `g + 8 ≤ CHUNK`.
+/// `out.len() ≥ 2 hist.len()`, and `g + 8 ≤ ROOM`.
 #[target_feature(enable = "avx512f,avx512dq,avx2")]
 unsafe fn lanes8<const ENERGY: bool>(
     st: &KernelState,
@@ -725,12 +895,13 @@ unsafe fn lanes8<const ENERGY: bool>(
     g: usize,
     law: &Law,
     r: &mut Lanes,
+    reduced: &mut [Reduced; 2],
 ) {
     let valid = ((1u32 << LANES.min(t.len - g)) - 1) as __mmask8;
     let zero = _mm512_setzero_pd();
     let half = set(0.5);
     let dt = set(law.dt);
-    let load = |a: &[u32; CHUNK + LANES]| {
+    let load = |a: &[u32; ROOM]| {
         let a = &a[g..g + LANES];
         // SAFETY: eight u32 (an unaligned load).
         unsafe { _mm256_loadu_si256(a.as_ptr().cast()) }
@@ -756,29 +927,36 @@ unsafe fn lanes8<const ENERGY: bool>(
             owners_gather(st, i3, ii, valid)
         }
     };
-    let (xi, vi, wi, vhi, whi, ri, mi) = own;
+    let (vi, wi, vhi, whi, mi) = own;
     // SAFETY: as above.
-    let (xj, vj, wj, vhj, whj, rj, mj, h) = unsafe {
+    let (vj, wj, vhj, whj, mj, h) = unsafe {
         (
-            gather3(v3(st.position), j3, valid),
             gather3(v3(st.velocity), j3, valid),
             gather3(v3(st.angular_velocity), j3, valid),
             gather3(v3(st.velocity_half), j3, valid),
             gather3(v3(st.angular_velocity_half), j3, valid),
-            gather1(st.radius.as_ptr(), jj, valid),
             gather1(st.mass.as_ptr(), jj, valid),
             gather3(v3(hist), k3, valid),
         )
     };
-    // Geometry (pair_input); every valid lane touches.
-    let d = sub3(xi, xj);
-    let dist2 = dot3(d, d);
+    // Geometry (pair_input), as the triage formed it: `d = x_i − x_j`,
+    // `dist2 = d · d`; every valid lane touches.
+    let d = W3 {
+        x: get(&t.d[0], g, valid),
+        y: get(&t.d[1], g, valid),
+        z: get(&t.d[2], g, valid),
+    };
+    let (dist2, ri, rj) = (
+        get(&t.dist2, g, valid),
+        get(&t.ri, g, valid),
+        get(&t.rj, g, valid),
+    );
     let rs = add(ri, rj);
     let dist = _mm512_sqrt_pd(dist2);
     let n = div3(d, dist);
     let delta = sub(rs, dist);
-    let r_star = div(mul(ri, rj), rs);
-    let m_star = div(mul(mi, mj), add(mi, mj));
+    let r_star = reduced[0].of(ri, rj, valid);
+    let m_star = reduced[1].of(mi, mj, valid);
     let a_i = sub(ri, mul(half, delta));
     let a_j = sub(rj, mul(half, delta));
     let v_rel = sub3(vi, vj);
