@@ -12,11 +12,13 @@
 //! and this module never asks for), and `vsqrtpd`/`vdivpd` round correctly
 //! as `sqrtsd`/`divsd` do. The scalar kernel's branches are masks here: both
 //! sides are computed and blended (the sliding side only where a lane
-//! slides). Per chunk of 64 slots of a block, a first pass finds the pairs
+//! slides, its divides and root on the two lanes of an SSE register where
+//! no more than two slide). Per chunk of 64 slots of a block, a first pass finds the pairs
 //! that touch (eight slots per test) and hands on their geometry, and the
 //! touching slots, compacted, are evaluated eight at a time (each lane with
 //! its own owner and partner; fewer than eight left wait for the next
-//! chunk's); the order-dependent sums (each particle's force and torque,
+//! chunk's; each slot's spring and records, turned from lanes into rows by
+//! permutes, are stored with one masked store each); the order-dependent sums (each particle's force and torque,
 //! the block's books, the largest overlap) are then added entry by entry in
 //! slot order by scalar code, as the scalar kernel adds them, with each
 //! particle's wall contacts after its particle contacts.
@@ -30,6 +32,8 @@
 //!
 //! `SOILPEN_SCALAR_KERNEL=1` in the environment (read once), or
 //! [`set_wide_kernel`]`(false)`, makes every block take the scalar path.
+
+mod rows;
 
 use super::kernel::{note_overlap, store_sums, wall_contacts, BlockArgs, ClassParams, KernelState};
 use super::{ContactStats, V3};
@@ -113,7 +117,7 @@ const ROOM: usize = CHUNK + LANES;
 /// Per chunk of slots: which pairs touch (eight slots per test, with their
 /// geometry), the apart slots' records and springs zeroed, the touching
 /// slots compacted and evaluated eight at a time (a rest of fewer than
-/// eight with the next chunk's; the lanes scatter their records and springs),
+/// eight with the next chunk's; the lanes store their records and springs),
 /// then the touching slots in order add their terms; each particle's wall
 /// contacts follow its last slot.
 pub(super) fn compute_block<const ENERGY: bool>(
@@ -596,37 +600,6 @@ unsafe fn gather1(base: *const f64, idx: __m256i, valid: __mmask8) -> __m512d {
     // SAFETY: the caller's contract; lanes off `valid` are not read.
     unsafe { _mm512_mask_i32gather_pd::<8>(_mm512_setzero_pd(), valid, idx, base) }
 }
-/// Stores the vectors of the lanes of `valid` at `base[idx3]` (three f64).
-///
-/// # Safety
-/// AVX-512F; every valid lane's `idx3` is `3 k` with `k < len` of the V3
-/// array at `base`, writable.
-#[inline]
-#[target_feature(enable = "avx512f,avx512dq")]
-unsafe fn scatter3_32(base: *mut f64, idx3: __m256i, valid: __mmask8, a: W3) {
-    // SAFETY: the caller's contract; lanes off `valid` are not written.
-    unsafe {
-        _mm512_mask_i32scatter_pd::<8>(base, valid, idx3, a.x);
-        _mm512_mask_i32scatter_pd::<8>(base.add(1), valid, idx3, a.y);
-        _mm512_mask_i32scatter_pd::<8>(base.add(2), valid, idx3, a.z);
-    }
-}
-
-/// [`scatter3_32`] with 64-bit offsets.
-///
-/// # Safety
-/// AVX-512F; every valid lane's `idx` is an offset of `base` with three
-/// writable f64 from it.
-#[inline]
-#[target_feature(enable = "avx512f,avx512dq")]
-unsafe fn scatter3_64(base: *mut f64, idx: __m512i, valid: __mmask8, a: W3) {
-    // SAFETY: the caller's contract; lanes off `valid` are not written.
-    unsafe {
-        _mm512_mask_i64scatter_pd::<8>(base, valid, idx, a.x);
-        _mm512_mask_i64scatter_pd::<8>(base.add(1), valid, idx, a.y);
-        _mm512_mask_i64scatter_pd::<8>(base.add(2), valid, idx, a.z);
-    }
-}
 
 /// Stores the lanes of `a` into `to[g..g + 8]`.
 #[inline]
@@ -1009,9 +982,15 @@ unsafe fn lanes8<const ENERGY: bool>(
     };
     // The sliding branch, only where a lane slides.
     let (f_t, spring, work, stored) = if slide != 0 {
-        let f_s = scale3(trial, div(cap, _mm512_sqrt_pd(t2)));
+        // The divides and the root on the sliding lanes only: most groups
+        // have one or two, whose operations fit in two lanes (the divider
+        // takes a register's lanes in turn, so two lanes take a quarter of
+        // the time of eight); the other lanes hold +0, which no blend
+        // below takes.
+        let narrow = Narrow::new(slide);
+        let f_s = scale3(trial, narrow.div(cap, narrow.sqrt(t2)));
         let positive = _mm512_cmp_pd_mask::<_CMP_GT_OQ>(s_t, zero);
-        let reset = keep3(positive, div3(neg3(f_s), s_t));
+        let reset = keep3(positive, narrow.div3(neg3(f_s), s_t));
         let stored_s = mul(mul(half, s_t), dot3(reset, reset));
         let work = sub(mul(neg(dot3(f_s, v_t)), dt), sub(stored_s, old_stored));
         (
@@ -1027,16 +1006,18 @@ unsafe fn lanes8<const ENERGY: bool>(
     let nxf = neg3(cross3(n, f_t));
     put3(&mut r.force, g, force);
     put3(&mut r.t_i, g, scale3(nxf, a_i));
-    // The records at f64 `6k` (64-bit offsets: `6 total` may pass an i32).
-    let k6 = _mm512_cvtepu32_epi64(_mm256_add_epi32(k3, k3));
-    // SAFETY: the function's contract: slot k's spring is f64 `3k..3k + 3`
-    // of `hist`, its records `6k..6k + 6` of `out`; lanes off `valid` are
-    // not written.
-    unsafe {
-        scatter3_32(v3m(hist), k3, valid, spring);
-        let o = out.as_mut_ptr().cast::<f64>();
-        scatter3_64(o, k6, valid, force);
-        scatter3_64(o.add(3), k6, valid, scale3(nxf, a_j));
+    // Each valid lane's spring and records as rows, one store each.
+    let (springs, records) = (rows::rows3(spring), rows::rows6(force, scale3(nxf, a_j)));
+    let (h, o) = (v3m(hist), out.as_mut_ptr().cast::<f64>());
+    for q in 0..LANES.min(t.len - g) {
+        let k = t.slot[g + q] as usize;
+        // SAFETY: the function's contract: slot k's spring is f64
+        // `3k..3k + 3` of `hist`, its records `6k..6k + 6` of `out`; the
+        // masked stores write those only.
+        unsafe {
+            _mm512_mask_storeu_pd(h.add(3 * k), 0x07, springs[q]);
+            _mm512_mask_storeu_pd(o.add(6 * k), 0x3f, records[q]);
+        }
     }
     put(&mut r.delta, g, delta);
     put(&mut r.r_min, g, _mm512_min_pd(ri, rj));
@@ -1047,5 +1028,83 @@ unsafe fn lanes8<const ENERGY: bool>(
     if ENERGY {
         put(&mut r.energy_n, g, mul(mul(set(0.4), f_el), delta));
         put(&mut r.stored, g, stored);
+    }
+}
+
+/// Divides and roots in the lanes of a mask only (the rest +0): on the
+/// first two lanes of an SSE register where the mask has at most two
+/// (compressed there and expanded back), else on all eight. Each lane's
+/// result is the correctly rounded one either way.
+#[derive(Clone, Copy)]
+struct Narrow {
+    mask: __mmask8,
+    /// At most two lanes in `mask`.
+    two: bool,
+}
+
+impl Narrow {
+    /// For the lanes of `mask`.
+    #[inline]
+    fn new(mask: __mmask8) -> Self {
+        Self {
+            mask,
+            two: mask.count_ones() <= 2,
+        }
+    }
+
+    /// The lanes of `mask` of `a`, compressed into the low two.
+    #[inline]
+    #[target_feature(enable = "avx512f,avx512dq")]
+    fn low(&self, a: __m512d) -> __m128d {
+        _mm512_castpd512_pd128(_mm512_maskz_compress_pd(self.mask, a))
+    }
+
+    /// The low two lanes of `a` back to the lanes of `mask` (others +0).
+    #[inline]
+    #[target_feature(enable = "avx512f,avx512dq")]
+    fn back(&self, a: __m128d) -> __m512d {
+        _mm512_maskz_expand_pd(self.mask, _mm512_zextpd128_pd512(a))
+    }
+
+    /// `a / b` in the lanes of `mask`.
+    #[inline]
+    #[target_feature(enable = "avx512f,avx512dq")]
+    fn div(&self, a: __m512d, b: __m512d) -> __m512d {
+        if self.two {
+            self.back(_mm_div_pd(self.low(a), self.low(b)))
+        } else {
+            _mm512_maskz_div_pd(self.mask, a, b)
+        }
+    }
+
+    /// `√a` in the lanes of `mask`.
+    #[inline]
+    #[target_feature(enable = "avx512f,avx512dq")]
+    fn sqrt(&self, a: __m512d) -> __m512d {
+        if self.two {
+            self.back(_mm_sqrt_pd(self.low(a)))
+        } else {
+            _mm512_maskz_sqrt_pd(self.mask, a)
+        }
+    }
+
+    /// `a / s` per component in the lanes of `mask`.
+    #[inline]
+    #[target_feature(enable = "avx512f,avx512dq")]
+    fn div3(&self, a: W3, s: __m512d) -> W3 {
+        if self.two {
+            let s = self.low(s);
+            W3 {
+                x: self.back(_mm_div_pd(self.low(a.x), s)),
+                y: self.back(_mm_div_pd(self.low(a.y), s)),
+                z: self.back(_mm_div_pd(self.low(a.z), s)),
+            }
+        } else {
+            W3 {
+                x: _mm512_maskz_div_pd(self.mask, a.x, s),
+                y: _mm512_maskz_div_pd(self.mask, a.y, s),
+                z: _mm512_maskz_div_pd(self.mask, a.z, s),
+            }
+        }
     }
 }
