@@ -17,8 +17,9 @@
 //! that touch (eight slots per test) and hands on their geometry, and the
 //! touching slots, compacted, are evaluated eight at a time (each lane with
 //! its own owner and partner; fewer than eight left wait for the next
-//! chunk's; each slot's spring and records, turned from lanes into rows by
-//! permutes, are stored with one masked store each); the order-dependent sums (each particle's force and torque,
+//! chunk's; each slot's spring and records, turned from lanes into pieces of
+//! rows by permutes, are written by four masked stores, not scattered); the
+//! order-dependent sums (each particle's force and torque,
 //! the block's books, the largest overlap) are then added entry by entry in
 //! slot order by scalar code, as the scalar kernel adds them, with each
 //! particle's wall contacts after its particle contacts.
@@ -1006,17 +1007,23 @@ unsafe fn lanes8<const ENERGY: bool>(
     let nxf = neg3(cross3(n, f_t));
     put3(&mut r.force, g, force);
     put3(&mut r.t_i, g, scale3(nxf, a_i));
-    // Each valid lane's spring and records as rows, one store each.
-    let (springs, records) = (rows::rows3(spring), rows::rows6(force, scale3(nxf, a_j)));
+    let (fours, twos) = rows::pieces6(force, scale3(nxf, a_j));
+    let xy = rows::pieces3(spring);
     let (h, o) = (v3m(hist), out.as_mut_ptr().cast::<f64>());
     for q in 0..LANES.min(t.len - g) {
         let k = t.slot[g + q] as usize;
+        let (j, odd) = (q % 4, q % 2);
         // SAFETY: the function's contract: slot k's spring is f64
-        // `3k..3k + 3` of `hist`, its records `6k..6k + 6` of `out`; the
-        // masked stores write those only.
+        // `3k..3k + 3` of `hist`, its records `6k..6k + 6` of `out`; each
+        // masked store writes some of those only (a lane l of a store at
+        // `p` writes `p + l`); `k ≥ q` (slots increase), so every `p` lies
+        // within the arrays.
         unsafe {
-            _mm512_mask_storeu_pd(h.add(3 * k), 0x07, springs[q]);
-            _mm512_mask_storeu_pd(o.add(6 * k), 0x3f, records[q]);
+            let p = o.add(6 * k - 4 * odd);
+            _mm512_mask_storeu_pd(p, 0x0f << (4 * odd), fours[q / 2]);
+            _mm512_mask_storeu_pd(o.add(6 * k + 4 - 2 * j), 3 << (2 * j), twos[q / 4]);
+            _mm512_mask_storeu_pd(h.add(3 * k - 2 * j), 3 << (2 * j), xy[q / 4]);
+            _mm512_mask_storeu_pd(h.add(3 * k + 2 - q), 1 << q, spring.z);
         }
     }
     put(&mut r.delta, g, delta);

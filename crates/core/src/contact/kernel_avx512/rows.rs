@@ -1,7 +1,9 @@
 //! A group's per-slot results turned from lanes (a register per
-//! component) into rows (a register per slot, its components in the low
-//! lanes), by permutes, so that each slot's spring and records are stored
-//! with one masked store each instead of a scatter per component.
+//! component) into pieces of rows (a slot's consecutive components in
+//! consecutive lanes), by permutes, so that each slot's spring and records
+//! are written by four masked stores instead of a scatter per component
+//! (nine scatters of eight lanes per group: these take about half the
+//! permutes that whole rows would, the shuffle port being busy already).
 
 use super::W3;
 use std::arch::x86_64::*;
@@ -28,60 +30,33 @@ fn pairs_hi(a: __m512d, b: __m512d) -> __m512d {
     _mm512_permutex2var_pd(a, ix([4, 12, 5, 13, 6, 14, 7, 15]), b)
 }
 
-/// Row `k` of lanes `a`, `b`: lanes 0–5 of the result are lane `k` of
-/// `a.x, a.y, a.z, b.x, b.y, b.z` (lanes 6, 7 any value).
+/// The rows of lanes `a`, `b` in pieces: `fours[k / 2]` holds lane `k` of
+/// `a.x, a.y, a.z, b.x` in its lanes `4 (k mod 2)..+4`, and `pairs[k / 4]`
+/// lane `k` of `b.y, b.z` in its lanes `2 (k mod 4)..+2`.
 #[inline]
 #[target_feature(enable = "avx512f")]
-pub(super) fn rows6(a: W3, b: W3) -> [__m512d; 8] {
-    // Row k's pairs (a.x a.y), (a.z b.x), (b.y b.z) at lanes 2 (k mod 4)
-    // and 2 (k mod 4) + 1 of the low (k < 4) or high (k ≥ 4) halves.
+pub(super) fn pieces6(a: W3, b: W3) -> ([__m512d; 4], [__m512d; 2]) {
     let (p0, p1) = (pairs_lo(a.x, a.y), pairs_hi(a.x, a.y));
     let (q0, q1) = (pairs_lo(a.z, b.x), pairs_hi(a.z, b.x));
-    let (s0, s1) = (pairs_lo(b.y, b.z), pairs_hi(b.y, b.z));
-    // Rows (k, k + 1)'s first four numbers: row k in lanes 0–3, k + 1 in
-    // lanes 4–7, for k = 0, 2 (from the low halves) and 4, 6 (high).
-    let four = |p: __m512d, q: __m512d| {
-        (
-            _mm512_permutex2var_pd(p, ix([0, 1, 8, 9, 2, 3, 10, 11]), q),
-            _mm512_permutex2var_pd(p, ix([4, 5, 12, 13, 6, 7, 14, 15]), q),
-        )
-    };
-    let (f01, f23) = four(p0, q0);
-    let (f45, f67) = four(p1, q1);
-    // Each row's last two from its pair of `s`.
-    let row = |f: __m512d, upper: bool, j: i64, s: __m512d| {
-        let o = if upper { 4 } else { 0 };
-        _mm512_permutex2var_pd(f, ix([o, o + 1, o + 2, o + 3, 8 + j, 9 + j, 0, 0]), s)
-    };
-    [
-        row(f01, false, 0, s0),
-        row(f01, true, 2, s0),
-        row(f23, false, 4, s0),
-        row(f23, true, 6, s0),
-        row(f45, false, 0, s1),
-        row(f45, true, 2, s1),
-        row(f67, false, 4, s1),
-        row(f67, true, 6, s1),
-    ]
+    let (lo, hi) = (
+        ix([0, 1, 8, 9, 2, 3, 10, 11]),
+        ix([4, 5, 12, 13, 6, 7, 14, 15]),
+    );
+    (
+        [
+            _mm512_permutex2var_pd(p0, lo, q0),
+            _mm512_permutex2var_pd(p0, hi, q0),
+            _mm512_permutex2var_pd(p1, lo, q1),
+            _mm512_permutex2var_pd(p1, hi, q1),
+        ],
+        [pairs_lo(b.y, b.z), pairs_hi(b.y, b.z)],
+    )
 }
 
-/// Row `k` of lanes `a`: lanes 0–2 of the result are lane `k` of `a.x,
-/// a.y, a.z` (lanes 3–7 any value).
+/// The rows of lanes `a.x, a.y` in pieces: `pairs[k / 4]` holds lane `k`
+/// of `a.x, a.y` in its lanes `2 (k mod 4)..+2` (`a.z` needs no permute).
 #[inline]
 #[target_feature(enable = "avx512f")]
-pub(super) fn rows3(a: W3) -> [__m512d; 8] {
-    let (p0, p1) = (pairs_lo(a.x, a.y), pairs_hi(a.x, a.y));
-    let row = |p: __m512d, j: i64, k: i64| {
-        _mm512_permutex2var_pd(p, ix([j, j + 1, 8 + k, 0, 0, 0, 0, 0]), a.z)
-    };
-    [
-        row(p0, 0, 0),
-        row(p0, 2, 1),
-        row(p0, 4, 2),
-        row(p0, 6, 3),
-        row(p1, 0, 4),
-        row(p1, 2, 5),
-        row(p1, 4, 6),
-        row(p1, 6, 7),
-    ]
+pub(super) fn pieces3(a: W3) -> [__m512d; 2] {
+    [pairs_lo(a.x, a.y), pairs_hi(a.x, a.y)]
 }
