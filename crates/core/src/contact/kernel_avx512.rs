@@ -668,7 +668,7 @@ unsafe fn triage(st: &KernelState, owner: &[u32], jj: &[u32], t: &mut Touching) 
         // the next group overwrites the spare ones; `e ≤ g + 7`, so
         // `e + 8 ≤ ROOM`).
         let pack = |to: &mut [f64; ROOM], a: __m512d| {
-            put_at(to, e, _mm512_maskz_compress_pd(mask8, a));
+            put(to, e, _mm512_maskz_compress_pd(mask8, a));
         };
         pack(&mut t.d[0], d.x);
         pack(&mut t.d[1], d.y);
@@ -716,15 +716,6 @@ impl Reduced {
         (self.q, self.known) = (_mm512_cvtsd_f64(q), true);
         q
     }
-}
-
-/// Stores the lanes of `a` into `to[e..e + 8]`.
-#[inline]
-#[target_feature(enable = "avx512f,avx512dq")]
-fn put_at(to: &mut [f64; ROOM], e: usize, a: __m512d) {
-    let to = &mut to[e..e + LANES];
-    // SAFETY: `to` holds eight f64; an unaligned store.
-    unsafe { _mm512_storeu_pd(to.as_mut_ptr(), a) }
 }
 
 /// The entries `g..g + 8` of `a` in the lanes of `valid` (others +0).
