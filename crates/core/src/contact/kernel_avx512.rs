@@ -165,7 +165,6 @@ pub(super) fn compute_block<const ENERGY: bool>(
         dt: st.dt,
     };
     let mut r = Lanes::new();
-    let mut reduced = [Reduced::default(); 2];
     let mut stats = ContactStats::default();
     let (mut fi, mut ti) = (V3::zeros(), V3::zeros());
     // `l`: the particle whose sums are open; `o`: the owner cursor.
@@ -221,7 +220,7 @@ pub(super) fn compute_block<const ENERGY: bool>(
             // SAFETY: as above, and the touching slots are below `total`,
             // the length of `hist` (`3 total` fits an i32: asserted above)
             // and half that of `out`; `g + 8 ≤ ROOM` (`ready < ROOM`).
-            unsafe { lanes8::<ENERGY>(st, (hist, out), &touching, g, &law, &mut r, &mut reduced) };
+            unsafe { lanes8::<ENERGY>(st, (hist, out), &touching, g, &law, &mut r) };
         }
         // The touching slots in slot order: their books and sums, after the
         // wall contacts and the sums of every particle before their owner.
@@ -682,42 +681,6 @@ unsafe fn triage(st: &KernelState, owner: &[u32], jj: &[u32], t: &mut Touching) 
     mask
 }
 
-/// The last reduced value `a b / (a + b)` formed (the reduced radius or
-/// mass of a pair), with its operands: a group whose valid lanes all hold
-/// these operands (the same bits) has this quotient in every lane, and
-/// takes it without a divide (monodisperse beds).
-#[derive(Clone, Copy, Default)]
-struct Reduced {
-    /// Whether a quotient was formed yet.
-    known: bool,
-    a: u64,
-    b: u64,
-    q: f64,
-}
-
-impl Reduced {
-    /// `a b / (a + b)` in each lane (any value in lanes off `valid`).
-    #[inline]
-    #[target_feature(enable = "avx512f,avx512dq")]
-    fn of(&mut self, a: __m512d, b: __m512d, valid: __mmask8) -> __m512d {
-        let same = |x: __m512d, bits: u64| {
-            _mm512_mask_cmpeq_epi64_mask(
-                valid,
-                _mm512_castpd_si512(x),
-                _mm512_set1_epi64(bits as i64),
-            )
-        };
-        if self.known && same(a, self.a) & same(b, self.b) == valid {
-            return set(self.q);
-        }
-        let q = div(mul(a, b), add(a, b));
-        // Lane 0 is always valid.
-        (self.a, self.b) = (_mm512_cvtsd_f64(a).to_bits(), _mm512_cvtsd_f64(b).to_bits());
-        (self.q, self.known) = (_mm512_cvtsd_f64(q), true);
-        q
-    }
-}
-
 /// The entries `g..g + 8` of `a` in the lanes of `valid` (others +0).
 #[inline]
 #[target_feature(enable = "avx512f,avx512dq")]
@@ -860,7 +823,6 @@ unsafe fn lanes8<const ENERGY: bool>(
     g: usize,
     law: &Law,
     r: &mut Lanes,
-    reduced: &mut [Reduced; 2],
 ) {
     let valid = ((1u32 << LANES.min(t.len - g)) - 1) as __mmask8;
     let zero = _mm512_setzero_pd();
@@ -920,8 +882,8 @@ unsafe fn lanes8<const ENERGY: bool>(
     let dist = _mm512_sqrt_pd(dist2);
     let n = div3(d, dist);
     let delta = sub(rs, dist);
-    let r_star = reduced[0].of(ri, rj, valid);
-    let m_star = reduced[1].of(mi, mj, valid);
+    let r_star = div(mul(ri, rj), rs);
+    let m_star = div(mul(mi, mj), add(mi, mj));
     let a_i = sub(ri, mul(half, delta));
     let a_j = sub(rj, mul(half, delta));
     let v_rel = sub3(vi, vj);
