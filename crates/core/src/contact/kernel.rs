@@ -860,19 +860,14 @@ fn compute_block<L: NormalLaw, T: TangentialMode, R: RollingMode, const ENERGY: 
                 if makes_torque::<T, R>() {
                     out[stride * k + 1] = V3::zeros();
                 }
-                if T::ACTIVE {
-                    blk.hist_t[k] = V3::zeros();
-                }
-                if R::HISTORY {
-                    blk.hist_r[k] = V3::zeros();
-                }
-                if L::HISTORY {
-                    blk.hist_n[k] = 0.0;
-                }
-                if R::ACTIVE && blk.hist_m[k] != V3::zeros() {
-                    let w_last = last_spin(&(wh[i] - wh[j]), &(w[i] - w[j]), first);
-                    book_last_work(&mut blk.hist_m[k], &w_last, dt, &mut stats);
-                }
+                let h = (
+                    &mut blk.hist_t[..],
+                    &mut blk.hist_r[..],
+                    &mut blk.hist_n[..],
+                    &mut blk.hist_m[..],
+                );
+                let w_last = || last_spin(&(wh[i] - wh[j]), &(w[i] - w[j]), first);
+                forget_apart::<L, T, R>(h, k, w_last, dt, &mut stats);
                 continue;
             }
             let dist = dist2.sqrt();
@@ -939,19 +934,13 @@ pub(super) fn wall_contacts<L: NormalLaw, T: TangentialMode, R: RollingMode, con
         let (gap, n) = st.faces[face].gap(&xi);
         let delta = ri - gap;
         if delta <= 0.0 {
-            if T::ACTIVE {
-                blk.wall_hist_t[k] = V3::zeros();
-            }
-            if R::HISTORY {
-                blk.wall_hist_r[k] = V3::zeros();
-            }
-            if L::HISTORY {
-                blk.wall_hist_n[k] = 0.0;
-            }
-            if R::ACTIVE && blk.wall_hist_m[k] != V3::zeros() {
-                let w_last = last_spin(&wh[i], &w[i], first);
-                book_last_work(&mut blk.wall_hist_m[k], &w_last, dt, stats);
-            }
+            let h = (
+                &mut blk.wall_hist_t[..],
+                &mut blk.wall_hist_r[..],
+                &mut blk.wall_hist_n[..],
+                &mut blk.wall_hist_m[..],
+            );
+            forget_apart::<L, T, R>(h, k, || last_spin(&wh[i], &w[i], first), dt, stats);
             continue;
         }
         let p = match single {
@@ -972,6 +961,32 @@ pub(super) fn wall_contacts<L: NormalLaw, T: TangentialMode, R: RollingMode, con
         if makes_torque::<T, R>() {
             *ti += t_i;
         }
+    }
+}
+
+/// Forgets the histories that class `<L, T, R>` keeps for apart contact
+/// `k` (tangential, rolling and normal springs, as `h` holds them), after
+/// booking the last work of its rolling dashpot moment at the relative
+/// spin `w_last()`.
+#[inline(always)]
+fn forget_apart<L: NormalLaw, T: TangentialMode, R: RollingMode>(
+    h: (&mut [V3], &mut [V3], &mut [f64], &mut [V3]),
+    k: usize,
+    w_last: impl FnOnce() -> V3,
+    dt: f64,
+    stats: &mut ContactStats,
+) {
+    if T::ACTIVE {
+        h.0[k] = V3::zeros();
+    }
+    if R::HISTORY {
+        h.1[k] = V3::zeros();
+    }
+    if L::HISTORY {
+        h.2[k] = 0.0;
+    }
+    if R::ACTIVE && h.3[k] != V3::zeros() {
+        book_last_work(&mut h.3[k], &w_last(), dt, stats);
     }
 }
 
