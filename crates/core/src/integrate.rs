@@ -155,7 +155,7 @@ pub fn kick_drift(
     dt: f64,
     (rotation, close): (bool, bool),
 ) -> OpenReport {
-    let (bad, r) = (
+    let r = (
         s.velocity.par_chunks_mut(BLOCK),
         s.angular_velocity.par_chunks_mut(BLOCK),
         s.velocity_pred.par_chunks_mut(BLOCK),
@@ -184,32 +184,29 @@ pub fn kick_drift(
                 a,
                 x0,
             };
-            let r = open_block(blk, g, dt, c, (rotation, close));
-            let at = |l: Option<usize>| l.map(|l| c * BLOCK + l);
-            ((at(r.0), at(r.1)), r.2)
+            open_block(blk, g, dt, c, (rotation, close))
         })
-        .reduce(
-            || ((None, None), DriftReport::default()),
-            |a, b| {
-                let bad = (min_index(a.0 .0, b.0 .0), min_index(a.0 .1, b.0 .1));
-                (bad, merge_drift(a.1, b.1))
-            },
-        );
+        .reduce(OpenReport::default, OpenReport::merge);
     OpenReport {
-        closed: bad.0,
-        opened: bad.1,
-        drift: r.sqrt_distances(),
+        drift: r.drift.sqrt_distances(),
+        ..r
     }
 }
 
-/// One block's opening: the first local indices whose velocity is not
-/// finite after the closing and after the opening kick, and the block's
-/// drift report (squared distances).
-type OpenBlockReport = (Option<usize>, Option<usize>, DriftReport);
+impl OpenReport {
+    /// The report of two sets of blocks.
+    fn merge(a: Self, b: Self) -> Self {
+        Self {
+            closed: min_index(a.closed, b.closed),
+            opened: min_index(a.opened, b.opened),
+            drift: merge_drift(a.drift, b.drift),
+        }
+    }
+}
 
 /// [`kick_drift`] for block `c` ([`open_body`] for the scene's rotation and
-/// `close`).
-fn open_block(b: OpenBlock, g: V3, dt: f64, c: usize, rc: (bool, bool)) -> OpenBlockReport {
+/// `close`); the drift report's distances squared.
+fn open_block(b: OpenBlock, g: V3, dt: f64, c: usize, rc: (bool, bool)) -> OpenReport {
     match rc {
         (true, true) => open_body::<true, true>(b, g, dt, c),
         (true, false) => open_body::<true, false>(b, g, dt, c),
@@ -226,7 +223,7 @@ fn open_body<const ROT: bool, const CLOSE: bool>(
     g: V3,
     dt: f64,
     c: usize,
-) -> OpenBlockReport {
+) -> OpenReport {
     let h = 0.5 * dt;
     let n = b.v.len();
     let (w, vp, wp, x) = (&mut b.w[..n], &mut b.vp[..n], &mut b.wp[..n], &mut b.x[..n]);
@@ -274,7 +271,12 @@ fn open_body<const ROT: bool, const CLOSE: bool>(
         x[l] += dx;
         r.note(&dx, &x[l], &x0[l], c * BLOCK + l);
     }
-    (closed, bad, r)
+    let at = |l: Option<usize>| l.map(|l| c * BLOCK + l);
+    OpenReport {
+        closed: at(closed),
+        opened: at(bad),
+        drift: r,
+    }
 }
 
 fn min_index(a: Option<usize>, b: Option<usize>) -> Option<usize> {
