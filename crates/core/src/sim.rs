@@ -404,10 +404,10 @@ impl Simulation {
         }
         let energy = last || self.step.is_multiple_of(ENERGY_CHECK_EVERY);
         // The closing kick waits for the next opening pass where nothing
-        // reads the velocities in between: not on the last step of the
-        // call, nor on the energy checks, nor where a crush or an FE body
-        // acts on the particles after the contacts.
-        let defer = !last && !energy && self.crushing.is_none() && self.deformable.is_none();
+        // reads the velocities in between: not on the energy checks (the
+        // call's last step is one), nor where a crush or an FE body acts on
+        // the particles after the contacts.
+        let defer = !energy && self.crushing.is_none() && self.deformable.is_none();
         let kick = (!defer).then_some((g, 0.5 * dt));
         if let Some(i) = self.compute_forces(kick, energy) {
             let id = self.particles.id[i] as usize;
