@@ -838,7 +838,8 @@ impl Simulation {
             let (mut force, mut torque) =
                 (std::mem::take(&mut p.force), std::mem::take(&mut p.torque));
             let (n_materials, dt) = (self.table.materials.len(), self.time_step.dt);
-            let st = kernel_state(p, &self.walls, n_materials, dt, energy, self.step == 1);
+            let mut st = kernel_state(p, &self.walls, n_materials, dt, energy, self.step == 1);
+            st.records = self.crushing.is_some();
             // The first class writes the sums (no zeroing pass), later ones add;
             // likewise for the torque and the first class that makes torque.
             let mut torque_written = false;

@@ -7,7 +7,9 @@
 //! particle, the slots where it is the partner, in (block, slot) order, and
 //! adds its own sum (`Store`). In the fused pass a particle whose sharers
 //! all run in its own thread's range takes the same shares straight, in the
-//! same order ([`super::sweep`]). No float atomics, no reduction whose
+//! same order ([`super::sweep`]), and the records of its shares, which no
+//! one reads, are not written (unless crushing reads them all:
+//! [`Store::writes_record`]). No float atomics, no reduction whose
 //! order depends on the thread count: the result is bit-identical on 1, 2
 //! or 64 threads.
 
@@ -60,6 +62,10 @@ pub struct KernelState<'a> {
     /// The first step after assembly: the last evaluation's torques had the
     /// opening half kick only ([`super::rolling::last_spin`]).
     pub opening_only: bool,
+    /// Every contact's record is written, for a reader after the pass
+    /// (crushing's largest contact force); else only those that the
+    /// gather reads ([`Store::writes_record`]).
+    pub records: bool,
 }
 
 impl<'a> KernelState<'a> {
@@ -90,6 +96,7 @@ impl<'a> KernelState<'a> {
             dt: scene.dt,
             energy,
             opening_only: scene.first,
+            records: false,
         }
     }
 
@@ -719,21 +726,40 @@ pub(super) struct Store {
     pub direct: usize,
     /// The particle of the sums' first entry.
     pub first: usize,
+    /// Every record is written ([`KernelState::records`]).
+    pub records: bool,
 }
 
 impl Store {
+    /// Whether partner `j` takes its shares straight into the `len` sums
+    /// given (then no one reads the contact's record, which is not written).
+    #[inline(always)]
+    pub(super) fn straight(&self, j: usize, len: usize) -> bool {
+        j >= self.direct && j - self.first < len
+    }
+
+    /// Whether the record of a contact with partner `j` is written: where
+    /// the partner does not take its share straight into the `len` sums
+    /// given, or where every record is read.
+    #[inline(always)]
+    pub(super) fn writes_record(&self, j: usize, len: usize) -> bool {
+        self.records || !self.straight(j, len)
+    }
+
     /// The records and the gather only; overwrite or add per `write`.
     pub(super) fn gathered(write: (bool, bool), first: usize) -> Self {
         Self {
             write,
             direct: usize::MAX,
             first,
+            records: true,
         }
     }
 }
 
 /// Adds the partner share of a contact (`−f` and the torque `t_j`) straight
-/// into partner `j`'s sums, where `store` says `j` takes them so.
+/// into partner `j`'s sums, where `store` says `j` takes them so
+/// ([`Store::straight`]).
 #[inline(always)]
 pub(super) fn share<T: TangentialMode, R: RollingMode>(
     (f, t_j): (V3, V3),
@@ -741,15 +767,13 @@ pub(super) fn share<T: TangentialMode, R: RollingMode>(
     (force, torque): (&mut [V3], &mut [V3]),
     store: Store,
 ) {
-    if j < store.direct {
+    if !store.straight(j, force.len()) {
         return;
     }
     let m = j - store.first;
-    if m < force.len() {
-        force[m] -= f;
-        if makes_torque::<T, R>() {
-            torque[m] += t_j;
-        }
+    force[m] -= f;
+    if makes_torque::<T, R>() {
+        torque[m] += t_j;
     }
 }
 
@@ -912,9 +936,11 @@ pub(super) fn compute_block<L: NormalLaw, T: TangentialMode, R: RollingMode, con
             let rj = rad[j];
             let rs = ri + rj;
             if dist2 >= rs * rs {
-                out[stride * k] = V3::zeros();
-                if makes_torque::<T, R>() {
-                    out[stride * k + 1] = V3::zeros();
+                if store.writes_record(j, force.len()) {
+                    out[stride * k] = V3::zeros();
+                    if makes_torque::<T, R>() {
+                        out[stride * k + 1] = V3::zeros();
+                    }
                 }
                 let h = (
                     &mut blk.hist_t[..],
@@ -944,10 +970,14 @@ pub(super) fn compute_block<L: NormalLaw, T: TangentialMode, R: RollingMode, con
             stats.contacts += 1;
             note_overlap(&mut stats, delta, ri.min(rj), i);
             fi += f;
-            out[stride * k] = f;
             if makes_torque::<T, R>() {
                 ti += t_i;
-                out[stride * k + 1] = t_j;
+            }
+            if store.writes_record(j, force.len()) {
+                out[stride * k] = f;
+                if makes_torque::<T, R>() {
+                    out[stride * k + 1] = t_j;
+                }
             }
             share::<T, R>((f, t_j), j, (&mut *force, &mut *torque), store);
         }

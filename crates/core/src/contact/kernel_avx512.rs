@@ -17,8 +17,9 @@
 //! that touch (eight slots per test) and hands on their geometry, and the
 //! touching slots, compacted, are evaluated eight at a time (each lane with
 //! its own owner and partner; fewer than eight left wait for the next
-//! chunk's; each slot's spring and records, turned from lanes into pieces of
-//! rows by permutes, are written by four masked stores, not scattered); the
+//! chunk's; each slot's spring and, where someone reads them, its records,
+//! turned from lanes into pieces of rows by permutes, are written by masked
+//! stores, not scattered); the
 //! order-dependent sums (each particle's force and torque,
 //! the block's books, the largest overlap) are then added entry by entry in
 //! slot order by scalar code, as the scalar kernel adds them, with each
@@ -220,23 +221,27 @@ pub(super) fn compute_block<const ENERGY: bool>(
         } else {
             touching.len - touching.len % LANES
         };
-        // The apart slots' records and springs zeroed (the lanes write the
-        // touching ones').
+        // The apart slots' springs zeroed, and their records where someone
+        // reads them (the lanes write the touching ones').
         let mut apart = !mask & (u64::MAX >> (CHUNK - m));
         while apart != 0 {
             let k = c0 + apart.trailing_zeros() as usize;
-            (out[2 * k], out[2 * k + 1], hist[k]) = (V3::zeros(), V3::zeros(), V3::zeros());
+            hist[k] = V3::zeros();
+            if store.writes_record(partner[k] as usize, force.len()) {
+                (out[2 * k], out[2 * k + 1]) = (V3::zeros(), V3::zeros());
+            }
             apart &= apart - 1;
         }
         for g in (0..ready).step_by(LANES) {
             // SAFETY: as above, and the touching slots are below `total`,
             // the length of `hist` (`3 total` fits an i32: asserted above)
             // and half that of `out`; `g + 8 ≤ ROOM` (`ready < ROOM`).
-            unsafe { lanes8::<ENERGY>(st, (hist, out), &touching, g, &law, &mut r) };
+            let sums = (store, force.len());
+            unsafe { lanes8::<ENERGY>(st, (hist, out), &touching, g, &law, sums, &mut r) };
         }
         // The touching slots in slot order: their books and sums, after the
         // wall contacts and the sums of every particle before their owner.
-        let terms = (&touching, &r, ready, &*out);
+        let terms = (&touching, &r, ready);
         let open = (l, fi, ti, stats);
         (l, fi, ti, stats) = drain::<ENERGY>(blk, st, single, terms, open, (force, torque), store);
         touching.carry(ready);

@@ -156,6 +156,7 @@ pub(super) fn pass<L: NormalLaw, T: TangentialMode, R: RollingMode>(
                     write: (true, write_torque),
                     direct: free * BLOCK,
                     first: blk.first,
+                    records: st.records,
                 };
                 let args = (
                     st,

@@ -31,8 +31,7 @@ pub(super) fn close<const ENERGY: bool>(
     stats
 }
 
-/// The touching entries `0..ready` of `t` (their terms in `r`, their
-/// records in `out`) in slot order: each one's books and its owner's sums
+/// The touching entries `0..ready` of `t` (their terms in `r`) in slot order: each one's books and its owner's sums
 /// added after the particles before its owner are closed, and its partner's
 /// share where the partner takes it straight ([`share`]). `open`: the particle `l` whose sums `fi`,
 /// `ti` are open and the books `s`, as they end, returned.
@@ -41,7 +40,7 @@ pub(super) fn drain<const ENERGY: bool>(
     blk: &mut ContactBlock,
     st: &KernelState,
     single: ClassParams,
-    (t, r, ready, out): (&Touching, &Lanes, usize, &[V3]),
+    (t, r, ready): (&Touching, &Lanes, usize),
     (mut l, mut fi, mut ti, mut s): (usize, V3, V3, ContactStats),
     (force, torque): (&mut [V3], &mut [V3]),
     store: Store,
@@ -74,9 +73,8 @@ pub(super) fn drain<const ENERGY: bool>(
         note_overlap(stats, r.delta[e], r.r_min[e], i);
         fi += v(&r.force);
         ti += v(&r.t_i);
-        // The partner's share, from the records the lanes wrote.
-        let k = t.slot[e] as usize;
-        let rec = (out[2 * k], out[2 * k + 1]);
+        // The partner's share: the terms of its record.
+        let rec = (v(&r.force), v(&r.t_j));
         share::<T, R>(rec, t.jj[e] as usize, (&mut *force, &mut *torque), store);
     }
     (l, fi, ti, s)

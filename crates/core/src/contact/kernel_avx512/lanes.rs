@@ -9,7 +9,7 @@ use super::wide::*;
 use super::window::{owners_gather, owners_window};
 use super::{LANES, ROOM};
 use crate::contact::column::Column;
-use crate::contact::kernel::KernelState;
+use crate::contact::kernel::{KernelState, Store};
 use crate::contact::V3;
 use std::arch::x86_64::*;
 
@@ -31,6 +31,8 @@ pub(super) struct Law {
 pub(super) struct Lanes {
     pub(super) force: [[f64; ROOM]; 3],
     pub(super) t_i: [[f64; ROOM]; 3],
+    /// The partner's torque (its share: `−force` and this).
+    pub(super) t_j: [[f64; ROOM]; 3],
     pub(super) delta: [f64; ROOM],
     pub(super) r_min: [f64; ROOM],
     pub(super) energy_n: [f64; ROOM],
@@ -53,6 +55,7 @@ impl Lanes {
         Self {
             force: z3,
             t_i: z3,
+            t_j: z3,
             delta: z,
             r_min: z,
             energy_n: z,
@@ -71,7 +74,8 @@ impl Lanes {
 /// [`crate::contact::friction::coulomb_force_with`] for the touching slots
 /// `g..g + 8` of `t` (fewer at its end): each slot `k`'s spring into
 /// `hist[k]`, its records into `out[2k]` (the force) and `out[2k + 1]` (the
-/// partner's torque), the terms of the sums into entries `g..` of `r`.
+/// partner's torque) where someone reads them ([`Store::writes_record`]
+/// with the `len` sums of `store`), the terms of the sums into entries `g..` of `r`.
 ///
 /// # Safety
 /// The processor has AVX-512F, AVX-512DQ and AVX2; every owner and partner
@@ -85,6 +89,7 @@ pub(super) unsafe fn lanes8<const ENERGY: bool>(
     t: &Touching,
     g: usize,
     law: &Law,
+    (store, len): (Store, usize),
     r: &mut Lanes,
 ) {
     let valid = ((1u32 << LANES.min(t.len - g)) - 1) as __mmask8;
@@ -221,25 +226,40 @@ pub(super) unsafe fn lanes8<const ENERGY: bool>(
     };
     let force = add3(scale3(n, f_n), f_t);
     let nxf = neg3(cross3(n, f_t));
+    let t_j = scale3(nxf, a_j);
     put3(&mut r.force, g, force);
     put3(&mut r.t_i, g, scale3(nxf, a_i));
-    let (fours, twos) = rows::pieces6(force, scale3(nxf, a_j));
+    put3(&mut r.t_j, g, t_j);
+    let count = LANES.min(t.len - g);
+    // The lanes whose records someone reads.
+    let records = (0..count)
+        .filter(|&q| store.writes_record(t.jj[g + q] as usize, len))
+        .fold(0u32, |m, q| m | 1 << q);
     let xy = rows::pieces3(spring);
     let (h, o) = (v3m(hist), out.as_mut_ptr().cast::<f64>());
-    for q in 0..LANES.min(t.len - g) {
-        let k = t.slot[g + q] as usize;
-        let (j, odd) = (q % 4, q % 2);
+    for q in 0..count {
+        let (k, j) = (t.slot[g + q] as usize, q % 4);
         // SAFETY: the function's contract: slot k's spring is f64
-        // `3k..3k + 3` of `hist`, its records `6k..6k + 6` of `out`; each
-        // masked store writes some of those only (a lane l of a store at
-        // `p` writes `p + l`); `k ≥ q` (slots increase), so every `p` lies
-        // within the arrays.
+        // `3k..3k + 3` of `hist`; each masked store writes some of those
+        // only (a lane l of a store at `p` writes `p + l`); `k ≥ q` (slots
+        // increase), so every `p` lies within the array.
         unsafe {
-            let p = o.add(6 * k - 4 * odd);
-            _mm512_mask_storeu_pd(p, 0x0f << (4 * odd), fours[q / 2]);
-            _mm512_mask_storeu_pd(o.add(6 * k + 4 - 2 * j), 3 << (2 * j), twos[q / 4]);
             _mm512_mask_storeu_pd(h.add(3 * k - 2 * j), 3 << (2 * j), xy[q / 4]);
             _mm512_mask_storeu_pd(h.add(3 * k + 2 - q), 1 << q, spring.z);
+        }
+    }
+    if records != 0 {
+        let (fours, twos) = rows::pieces6(force, t_j);
+        for q in (0..count).filter(|&q| records & 1 << q != 0) {
+            let (k, j, odd) = (t.slot[g + q] as usize, q % 4, q % 2);
+            // SAFETY: the function's contract: slot k's records are f64
+            // `6k..6k + 6` of `out`; each masked store writes some of those
+            // only; `k ≥ q`, so every `p` lies within the array.
+            unsafe {
+                let p = o.add(6 * k - 4 * odd);
+                _mm512_mask_storeu_pd(p, 0x0f << (4 * odd), fours[q / 2]);
+                _mm512_mask_storeu_pd(o.add(6 * k + 4 - 2 * j), 3 << (2 * j), twos[q / 4]);
+            }
         }
     }
     put(&mut r.delta, g, delta);
