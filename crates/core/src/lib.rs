@@ -10,7 +10,8 @@
 #![warn(missing_docs)]
 // The exceptions allow it for themselves: the AVX-512 contact kernel and
 // opening (`contact::kernel_avx512`, `integrate::open_wide`), and the fused
-// pass's shared access (`contact::sweep`, `contact::column`).
+// pass's shared access (`contact::sweep`, `contact::column`), and the
+// prefetch hint (`contact::prefetch`).
 #![deny(unsafe_code)]
 
 pub mod bed;

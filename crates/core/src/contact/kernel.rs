@@ -15,6 +15,7 @@
 
 use super::column::Column;
 use super::friction::coulomb_force_with;
+use super::prefetch::Ahead;
 use super::rolling::{book_last_work, last_spin};
 use super::sweep::{open_pass, pass, ClassData, OpenArgs, SceneArgs};
 use super::{ContactStats, NormalLaw, RollingMode, TangentialMode, V3};
@@ -914,6 +915,7 @@ pub(super) fn compute_block<L: NormalLaw, T: TangentialMode, R: RollingMode, con
     };
     let single = (params.len() == 1).then(|| &params[0]);
     let stride = if makes_torque::<T, R>() { 2 } else { 1 };
+    let mut ahead = Ahead::default();
     for l in 0..blk.count {
         let i = blk.first + l;
         let xi = x[i];
@@ -929,6 +931,10 @@ pub(super) fn compute_block<L: NormalLaw, T: TangentialMode, R: RollingMode, con
         let mut fi = V3::zeros();
         let mut ti = V3::zeros();
         let (s0, s1) = (blk.offsets[l] as usize, blk.offsets[l + 1] as usize);
+        if s1 > s0 {
+            let sums = (&*force, &*torque, store.first);
+            ahead.past(blk.partner[s1 - 1] as usize, st, sums);
+        }
         for k in s0..s1 {
             let j = blk.partner[k] as usize;
             let d = xi - x[j];

@@ -52,6 +52,7 @@ mod wide;
 mod window;
 
 use super::kernel::{BlockArgs, KernelState};
+use super::prefetch::Ahead;
 use super::{ContactStats, V3};
 use crate::materials::PairParams;
 use crate::neighbors::verlet::ContactBlock;
@@ -186,6 +187,7 @@ pub(super) fn compute_block<const ENERGY: bool>(
     let mut owner = [0u32; ROOM];
     let mut touching = Touching::default();
     let mut c0 = 0;
+    let mut ahead = Ahead::default();
     while c0 < total {
         let m = CHUNK.min(total - c0);
         // The owners of the chunk's slots, particle by particle (eight at
@@ -208,6 +210,7 @@ pub(super) fn compute_block<const ENERGY: bool>(
         let jj = &partner[c0..c0 + m];
         let j_max = jj.iter().fold(0, |a, &j| a.max(j));
         assert!((j_max as usize) < n, "partner beyond the particles");
+        ahead.past(j_max as usize, st, (&*force, &*torque, store.first));
         // SAFETY: `applies` found AVX-512F/DQ and AVX2 on this processor;
         // the owners and partners of the chunk are below n, the length of
         // every particle array of `st` (the asserts above), `3 n` fits an

@@ -85,6 +85,8 @@ pub mod kernel;
 #[cfg(target_arch = "x86_64")]
 #[allow(unsafe_code)]
 mod kernel_avx512;
+#[allow(unsafe_code)]
+mod prefetch;
 #[cfg(target_arch = "x86_64")]
 pub use kernel_avx512::{set_wide_kernel, wide_kernel_active};
 #[allow(unsafe_code)]
