@@ -52,7 +52,7 @@ mod wide;
 mod window;
 
 use super::kernel::{BlockArgs, KernelState};
-use super::prefetch::Ahead;
+use super::prefetch::{fetch_slots, Ahead};
 use super::{ContactStats, V3};
 use crate::materials::PairParams;
 use crate::neighbors::verlet::ContactBlock;
@@ -211,6 +211,7 @@ pub(super) fn compute_block<const ENERGY: bool>(
         let j_max = jj.iter().fold(0, |a, &j| a.max(j));
         assert!((j_max as usize) < n, "partner beyond the particles");
         ahead.past(j_max as usize, st, (&*force, &*torque, store.first));
+        fetch_slots(hist, c0 + m..c0 + m + CHUNK);
         // SAFETY: `applies` found AVX-512F/DQ and AVX2 on this processor;
         // the owners and partners of the chunk are below n, the length of
         // every particle array of `st` (the asserts above), `3 n` fits an

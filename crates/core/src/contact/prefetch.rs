@@ -65,6 +65,14 @@ fn fetch(st: &KernelState, (force, torque, first): (&[V3], &[V3], usize), range:
     lines(torque.as_ptr().cast(), torque.len(), v3, &own);
 }
 
+/// Hints the processor to fetch elements `r` of a slot array (the springs
+/// of the next chunk of slots, which the wide kernel gathers: gathers do
+/// not train the hardware's stream prefetchers on every processor).
+#[inline(always)]
+pub(super) fn fetch_slots(a: &[V3], r: Range<usize>) {
+    lines(a.as_ptr().cast(), a.len(), std::mem::size_of::<V3>(), &r);
+}
+
 /// Prefetches the cache lines of elements `r` (cut to `len`) of an array
 /// at `base` of elements of `size` bytes.
 #[inline(always)]
