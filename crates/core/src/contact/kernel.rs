@@ -1020,7 +1020,10 @@ pub(super) fn wall_contacts<L: NormalLaw, T: TangentialMode, R: RollingMode, con
     let i = blk.first + l;
     let (w, wh) = (st.angular_velocity, st.angular_velocity_half);
     let (dt, first) = (st.dt, st.opening_only);
-    let row = st.material[i] as usize * st.n_materials;
+    // (The particle's material only where several pairs share the class:
+    // a single pair's class does not read it, and no other pass of the step
+    // touches the array.)
+    let row = || st.material[i] as usize * st.n_materials;
     let mut scratch = V3::zeros();
     for k in w0..w1 {
         let face = blk.wall_face[k] as usize;
@@ -1038,7 +1041,7 @@ pub(super) fn wall_contacts<L: NormalLaw, T: TangentialMode, R: RollingMode, con
         }
         let p = match single {
             Some(p) => p,
-            None => &params[param_of[row + st.face_material[face] as usize] as usize],
+            None => &params[param_of[row() + st.face_material[face] as usize] as usize],
         };
         let c = wall_input::<T, R>(st, i, (n, delta), (vi, wi, ri, mi), first);
         let mut none = (V3::zeros(), V3::zeros());

@@ -13,6 +13,7 @@
 
 use super::kernel::KernelState;
 use super::V3;
+use crate::neighbors::verlet::ContactBlock;
 use std::ops::Range;
 
 /// Particles past the furthest partner so far whose data are fetched.
@@ -71,6 +72,39 @@ fn fetch(st: &KernelState, (force, torque, first): (&[V3], &[V3], usize), range:
 #[inline(always)]
 pub(super) fn fetch_slots(a: &[V3], r: Range<usize>) {
     lines(a.as_ptr().cast(), a.len(), std::mem::size_of::<V3>(), &r);
+}
+
+/// Lines fetched ahead at the head of each of a block's slot arrays (the
+/// stream prefetchers take over from there).
+const HEAD_LINES: usize = 4;
+
+/// Lines fetched ahead of a block's wall arrays at most (they hold a few
+/// dozen entries: the particles near a wall).
+const WALL_LINES: usize = 64;
+
+/// Hints the processor to fetch the next block's lists while this one is
+/// computed: each block's arrays are their own allocations, so the stream
+/// prefetchers meet every one cold, and the wall arrays, read only at the
+/// few particles near a wall, are too sparse for them to follow at all.
+#[inline(always)]
+pub(super) fn fetch_block(b: &ContactBlock) {
+    fn head<X>(a: &[X], lines_at_most: usize) {
+        let size = std::mem::size_of::<X>();
+        let r = 0..(lines_at_most * 64).div_ceil(size);
+        lines(a.as_ptr().cast(), a.len(), size, &r);
+    }
+    head(&b.offsets, HEAD_LINES);
+    head(&b.partner, HEAD_LINES);
+    head(&b.hist_t, HEAD_LINES);
+    head(&b.hist_r, HEAD_LINES);
+    head(&b.hist_m, HEAD_LINES);
+    head(&b.hist_n, HEAD_LINES);
+    head(&b.wall_offsets, WALL_LINES);
+    head(&b.wall_face, WALL_LINES);
+    head(&b.wall_hist_t, WALL_LINES);
+    head(&b.wall_hist_r, WALL_LINES);
+    head(&b.wall_hist_m, WALL_LINES);
+    head(&b.wall_hist_n, WALL_LINES);
 }
 
 /// Prefetches the cache lines of elements `r` (cut to `len`) of an array

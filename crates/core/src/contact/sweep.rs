@@ -24,6 +24,7 @@
 
 use super::column::Column;
 use super::kernel::{compute_block, gather_into, KernelState, Store};
+use super::prefetch::fetch_block;
 use super::{NormalLaw, RollingMode, TangentialMode, V3};
 use crate::integrate::{open_block, OpenBlock, OpenReport};
 use crate::materials::PairParams;
@@ -145,7 +146,11 @@ pub(super) fn pass<L: NormalLaw, T: TangentialMode, R: RollingMode>(
             let free = reach[..lo].iter().max().map_or(0, |&r| r as usize + 1);
             let base = blks.first().map_or(0, |k| k.out_start * stride);
             let mut at = 0;
-            for (l, blk) in blks.iter_mut().enumerate() {
+            for l in 0..blks.len() {
+                if let Some(next) = blks.get(l + 1) {
+                    fetch_block(next);
+                }
+                let blk = &mut blks[l];
                 let b = lo + l;
                 let len = blk.partner.len() * stride;
                 let p0 = l * BLOCK;
