@@ -6,7 +6,7 @@
 //! lattice with jitter in the 80 × 80 mm box, dropped and settled under
 //! gravity (dt = 5e-6 s, 0.2 s). `--poly` runs `bed_poly.toml` instead:
 //! 50,000 spheres with radii uniform in 0.5–1.5 mm (ratio 3), placed at
-//! random without overlap and settled the same way (0.2 s), cached in
+//! random without overlap and settled the same way (0.2 s, dt = 3.5e-6 s), cached in
 //! `generated/bed_poly.csv`. Reports particle-steps per second (wall clock,
 //! and per CPU-second of the process, less sensitive to a loaded machine)
 //! and bytes per particle.
@@ -134,7 +134,11 @@ fn make_bed(case: &Case) -> Result<(), Box<dyn std::error::Error>> {
     std::fs::write(&lattice, write_particle_csv(&particles))?;
     let mut scene = Scene::from_toml_file(&case.toml())?;
     scene.particle_files[0].path = lattice.clone();
-    scene.simulation.dt = TimeStepSpec::Fixed(5.0e-6);
+    // The polydisperse bed starts as a taller heap: its grains reach about
+    // 2.2 m/s, and at that speed the engine refuses 5e-6 s for its smallest
+    // grains (limit 3.7e-6 s).
+    let dt = if case.poly { 3.5e-6 } else { 5.0e-6 };
+    scene.simulation.dt = TimeStepSpec::Fixed(dt);
     scene.simulation.threads = 0;
     let mut sim = Simulation::new(&scene, &bench_dir())?;
     let t0 = Instant::now();
