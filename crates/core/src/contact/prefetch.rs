@@ -88,23 +88,31 @@ const WALL_LINES: usize = 64;
 /// few particles near a wall, are too sparse for them to follow at all.
 #[inline(always)]
 pub(super) fn fetch_block(b: &ContactBlock) {
-    fn head<X>(a: &[X], lines_at_most: usize) {
-        let size = std::mem::size_of::<X>();
-        let r = 0..(lines_at_most * 64).div_ceil(size);
-        lines(a.as_ptr().cast(), a.len(), size, &r);
+    /// An array's address, length and element size.
+    fn span<X>(a: &[X]) -> (*const u8, usize, usize) {
+        (a.as_ptr().cast(), a.len(), std::mem::size_of::<X>())
     }
-    head(&b.offsets, HEAD_LINES);
-    head(&b.partner, HEAD_LINES);
-    head(&b.hist_t, HEAD_LINES);
-    head(&b.hist_r, HEAD_LINES);
-    head(&b.hist_m, HEAD_LINES);
-    head(&b.hist_n, HEAD_LINES);
-    head(&b.wall_offsets, WALL_LINES);
-    head(&b.wall_face, WALL_LINES);
-    head(&b.wall_hist_t, WALL_LINES);
-    head(&b.wall_hist_r, WALL_LINES);
-    head(&b.wall_hist_m, WALL_LINES);
-    head(&b.wall_hist_n, WALL_LINES);
+    let slots = [
+        span(&b.offsets),
+        span(&b.partner),
+        span(&b.hist_t),
+        span(&b.hist_r),
+        span(&b.hist_m),
+        span(&b.hist_n),
+    ];
+    let walls = [
+        span(&b.wall_offsets),
+        span(&b.wall_face),
+        span(&b.wall_hist_t),
+        span(&b.wall_hist_r),
+        span(&b.wall_hist_m),
+        span(&b.wall_hist_n),
+    ];
+    for (arrays, at_most) in [(slots, HEAD_LINES), (walls, WALL_LINES)] {
+        for (base, len, size) in arrays {
+            lines(base, len, size, &(0..(at_most * 64).div_ceil(size)));
+        }
+    }
 }
 
 /// Prefetches the cache lines of elements `r` (cut to `len`) of an array
