@@ -31,11 +31,11 @@ pub(super) struct Ahead {
 impl Ahead {
     /// The kernel has reached partner `j`: fetches what lies between the
     /// front and `AHEAD` particles past `j` (of `st`'s arrays, and of the
-    /// sums `force`, `torque` whose entry 0 is particle `first`).
+    /// sums `force`, `torque` whose entry 0 is particle `first`; each array
+    /// cut to its length by [`lines`]).
     #[inline(always)]
     pub(super) fn past(&mut self, j: usize, st: &KernelState, sums: (&[V3], &[V3], usize)) {
-        let n = st.radius.len().min(st.mass.len());
-        let range = (j + 1).max(self.front)..(j + 1 + AHEAD).min(n);
+        let range = (j + 1).max(self.front)..j + 1 + AHEAD;
         if range.start < range.end {
             fetch(st, sums, range.clone());
             self.front = range.end;
