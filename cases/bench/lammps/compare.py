@@ -10,9 +10,9 @@ and 2 MPI ranks, all on the bed file ``cases/bench/generated/bed_50k.csv``
 (made by the first ``bench_bed`` run; converted here to a LAMMPS data file
 beside it). Prints particle-steps per second of each run, the ratios of each
 round (soilpen / LAMMPS at equal cores) and the load average, then per core
-count the median of the rounds' ratios and the ratio of the best runs. LAMMPS's figure
-is its ``Loop time`` (the time steps only, no set-up); soilpen's is the wall
-clock of its steps. This is a benchmark, not a test: the host is shared and
+count the median of the rounds' ratios and the ratio of the best runs.
+LAMMPS's figure is its ``Loop time`` (the time steps only, no set-up);
+soilpen's is the wall clock of its steps. This is a benchmark, not a test: the host is shared and
 its speed drifts by ±15 % over hours, so only ratios of one round mean much.
 
 Needs LAMMPS with the GRANULAR package (Debian: ``apt-get install lammps``)
@@ -111,28 +111,27 @@ def main() -> None:
     n = write_data(BED, data)
     print(f"bed {BED.name}: {n} spheres; {a.steps} steps; LAMMPS skin {a.skin} m")
     print("round | soilpen 1 | LAMMPS 1 | ratio 1 | soilpen 2 | LAMMPS 2 | ratio 2 | load")
-    ratios: dict[int, list[float]] = {1: [], 2: []}
-    best: dict[str, float] = {}
+    # Per core count, each round's rates: soilpen's and LAMMPS's.
+    rounds: dict[int, list[tuple[float, float]]] = {1: [], 2: []}
     for k in range(1, a.rounds + 1):
         ours = run_soilpen(bench, a.steps)
-        lammps = {1: run_lammps(1, data, a.skin, a.steps), 2: run_lammps(2, data, a.skin, a.steps)}
-        load = os.getloadavg()[0]
         cells = []
         for c in (1, 2):
-            ratios[c].append(ours[c] / lammps[c])
-            best[f"soilpen {c}"] = max(best.get(f"soilpen {c}", 0.0), ours[c])
-            best[f"LAMMPS {c}"] = max(best.get(f"LAMMPS {c}", 0.0), lammps[c])
-            cells.append(f"{ours[c] / 1e6:.2f} M | {lammps[c] / 1e6:.2f} M | {ours[c] / lammps[c]:.2f}")
-        print(f"{k} | {cells[0]} | {cells[1]} | {load:.1f}", flush=True)
+            theirs = run_lammps(c, data, a.skin, a.steps)
+            rounds[c].append((ours[c], theirs))
+            cells.append(f"{ours[c] / 1e6:.2f} M | {theirs / 1e6:.2f} M | {ours[c] / theirs:.2f}")
+        print(f"{k} | {cells[0]} | {cells[1]} | {os.getloadavg()[0]:.1f}", flush=True)
     # On a host whose speed drifts, the median of the rounds' ratios and the
     # ratio of the best runs (each code at its least disturbed) say more
     # than any one round.
-    for c in (1, 2):
+    for c, runs in rounds.items():
+        ratios = [o / t for o, t in runs]
+        best_ours, best_theirs = max(o for o, _ in runs), max(t for _, t in runs)
         print(
-            f"{c} core(s): median ratio {statistics.median(ratios[c]):.2f} "
-            f"(range {min(ratios[c]):.2f}-{max(ratios[c]):.2f}); best runs "
-            f"{best[f'soilpen {c}'] / 1e6:.2f} M against {best[f'LAMMPS {c}'] / 1e6:.2f} M, "
-            f"ratio {best[f'soilpen {c}'] / best[f'LAMMPS {c}']:.2f}"
+            f"{c} core(s): median ratio {statistics.median(ratios):.2f} "
+            f"(range {min(ratios):.2f}-{max(ratios):.2f}); best runs "
+            f"{best_ours / 1e6:.2f} M against {best_theirs / 1e6:.2f} M, "
+            f"ratio {best_ours / best_theirs:.2f}"
         )
 
 

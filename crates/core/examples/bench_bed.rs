@@ -6,8 +6,8 @@
 //! lattice with jitter in the 80 × 80 mm box, dropped and settled under
 //! gravity (dt = 5e-6 s, 0.2 s). `--poly` runs `bed_poly.toml` instead:
 //! 50,000 spheres with radii uniform in 0.5–1.5 mm (ratio 3), placed at
-//! random without overlap and settled the same way (0.2 s, dt = 3.5e-6 s), cached in
-//! `generated/bed_poly.csv`. Reports particle-steps per second (wall clock,
+//! random without overlap and settled the same way (0.2 s, dt = 3.5e-6 s),
+//! cached in `generated/bed_poly.csv`. Reports particle-steps per second (wall clock,
 //! and per CPU-second of the process, less sensitive to a loaded machine)
 //! and bytes per particle.
 //!

@@ -19,11 +19,10 @@
 //! its own owner and partner; fewer than eight left wait for the next
 //! chunk's; each slot's spring and, where someone reads them, its records,
 //! turned from lanes into pieces of rows by permutes, are written by masked
-//! stores, not scattered); the
-//! order-dependent sums (each particle's force and torque,
-//! the block's books, the largest overlap) are then added entry by entry in
-//! slot order by scalar code, as the scalar kernel adds them, with each
-//! particle's wall contacts after its particle contacts.
+//! stores, not scattered); the order-dependent sums (each particle's force
+//! and torque, the block's books, the largest overlap) are then added
+//! entry by entry in slot order by scalar code, as the scalar kernel adds
+//! them, with each particle's wall contacts after its particle contacts.
 //! `tests/wide_kernel.rs` runs a dense frictional bed through both paths
 //! and compares the states bit for bit.
 //!

@@ -75,7 +75,8 @@ impl Lanes {
 /// `g..g + 8` of `t` (fewer at its end): each slot `k`'s spring into
 /// `hist[k]`, its records into `out[2k]` (the force) and `out[2k + 1]` (the
 /// partner's torque) where someone reads them ([`Store::writes_record`]
-/// with the `len` sums of `store`), the terms of the sums into entries `g..` of `r`.
+/// with the `len` sums of `store`), the terms of the sums into entries
+/// `g..` of `r`.
 ///
 /// # Safety
 /// The processor has AVX-512F, AVX-512DQ and AVX2; every owner and partner
