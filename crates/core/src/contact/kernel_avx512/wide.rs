@@ -153,20 +153,47 @@ pub(super) fn keep3(mask: __mmask8, a: W3) -> W3 {
 
 /// The vectors `base[idx]` of the lanes of `valid` (others +0).
 ///
+/// Eight masked loads of a vector each, transposed to components, not
+/// three hardware gathers: a gather loads each lane on its own, so the
+/// three of a vector array read every cache line three times and cost
+/// several times the eight masked loads and seven shuffles here. Only data
+/// move: the lanes hold exactly what the gathers gave.
+///
 /// # Safety
 /// AVX-512F; every valid lane's `idx` is `3 j` with `j < len` of the
 /// non-empty V3 array at `base` (the lane reads `base[3j..3j + 3]`).
 #[inline]
-#[target_feature(enable = "avx512f,avx512dq")]
+#[target_feature(enable = "avx512f,avx512dq,avx2")]
 pub(super) unsafe fn gather3(base: *const f64, idx3: __m256i, valid: __mmask8) -> W3 {
-    let z = _mm512_setzero_pd();
-    // SAFETY: the caller's contract; lanes off `valid` are not read.
-    unsafe {
-        W3 {
-            x: _mm512_mask_i32gather_pd::<8>(z, valid, idx3, base),
-            y: _mm512_mask_i32gather_pd::<8>(z, valid, idx3, base.add(1)),
-            z: _mm512_mask_i32gather_pd::<8>(z, valid, idx3, base.add(2)),
+    let mut at = [0u32; LANES];
+    // SAFETY: eight u32 (an unaligned store).
+    unsafe { _mm256_storeu_si256(at.as_mut_ptr().cast(), idx3) };
+    // Lanes q and q + 4's x, y, z (and +0) in the halves of a register:
+    // a masked load reads only the elements of its mask, and a lane off
+    // `valid` reads none (no fault, whatever its index), so the addresses
+    // are only formed, by wrapping arithmetic.
+    let pair = |q: usize| {
+        let on = |q: usize, mask: __mmask8| if valid >> q & 1 != 0 { mask } else { 0 };
+        let at = |q: usize| base.wrapping_add(at[q] as usize);
+        // SAFETY: the caller's contract: a valid lane's three f64 lie in
+        // the array (elements 0..3 of the first load, 4..7 of the second
+        // at four f64 below); the others are masked off.
+        unsafe {
+            let low = _mm512_maskz_loadu_pd(on(q, 0x07), at(q));
+            _mm512_mask_loadu_pd(low, on(q + 4, 0x70), at(q + 4).wrapping_sub(4))
         }
+    };
+    // a = [0 | 4], b = [1 | 5], c = [2 | 6], d = [3 | 7] (x, y, z, 0 each).
+    let (a, b, c, d) = (pair(0), pair(1), pair(2), pair(3));
+    // [0x 1x 0z 1z | 4x 5x 4z 5z], [0y 1y 0 0 | 4y 5y 0 0], and 2, 3 / 6, 7.
+    let (xz01, y01) = (_mm512_unpacklo_pd(a, b), _mm512_unpackhi_pd(a, b));
+    let (xz23, y23) = (_mm512_unpacklo_pd(c, d), _mm512_unpackhi_pd(c, d));
+    let first = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
+    let second = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+    W3 {
+        x: _mm512_permutex2var_pd(xz01, first, xz23),
+        y: _mm512_permutex2var_pd(y01, first, y23),
+        z: _mm512_permutex2var_pd(xz01, second, xz23),
     }
 }
 
@@ -213,4 +240,43 @@ pub(super) fn get(a: &[f64; ROOM], g: usize, valid: __mmask8) -> __m512d {
 #[target_feature(enable = "avx512f,avx512dq,avx2")]
 pub(super) fn times3(i: __m256i) -> __m256i {
     _mm256_add_epi32(i, _mm256_add_epi32(i, i))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `gather3` gives each valid lane its vector and +0 elsewhere, for
+    /// indices at both ends of the array and invalid lanes whose indices
+    /// lie far outside it.
+    #[test]
+    fn gather3_moves_each_lane_its_vector() {
+        if !super::super::detected() {
+            return;
+        }
+        let a: Vec<f64> = (0..30).map(|k| 1.0 + k as f64).collect();
+        let idx: [u32; LANES] = [27, 0, 3, u32::MAX / 2, 12, 27, 9_999_999, 6];
+        let valid: __mmask8 = 0b1011_0111;
+        // SAFETY: the processor has the features (above); every valid
+        // lane's index is `3 j` with `j < 10`, the array's length in V3.
+        let w = unsafe {
+            let i = _mm256_loadu_si256(idx.as_ptr().cast());
+            gather3(a.as_ptr(), i, valid)
+        };
+        let mut got = [[0.0; LANES]; 3];
+        for (to, c) in got.iter_mut().zip([w.x, w.y, w.z]) {
+            // SAFETY: eight f64 (an unaligned store).
+            unsafe { _mm512_storeu_pd(to.as_mut_ptr(), c) };
+        }
+        for q in 0..LANES {
+            for (c, row) in got.iter().enumerate() {
+                let want = if valid >> q & 1 != 0 {
+                    a[idx[q] as usize + c]
+                } else {
+                    0.0
+                };
+                assert_eq!(row[q].to_bits(), want.to_bits(), "lane {q}, component {c}");
+            }
+        }
+    }
 }
