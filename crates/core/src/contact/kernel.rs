@@ -13,6 +13,7 @@
 //! order depends on the thread count: the result is bit-identical on 1, 2
 //! or 64 threads.
 
+use super::balance::Balance;
 use super::column::Column;
 use super::friction::coulomb_force_with;
 use super::prefetch::Ahead;
@@ -342,6 +343,8 @@ pub struct ClassKernel<L, T, R> {
     lists: ContactLists,
     /// Per block: gathered by the last [`ContactClass::compute_fused`].
     gathered: Vec<bool>,
+    /// Where the fused pass cuts the blocks into ranges.
+    balance: Balance,
     _law: PhantomData<(L, T, R)>,
 }
 
@@ -353,6 +356,7 @@ impl<L: NormalLaw, T: TangentialMode, R: RollingMode> ClassKernel<L, T, R> {
             params: &self.params,
             param_of: &self.param_of,
             gathered: &mut self.gathered,
+            balance: &mut self.balance,
         }
     }
 
@@ -364,6 +368,7 @@ impl<L: NormalLaw, T: TangentialMode, R: RollingMode> ClassKernel<L, T, R> {
             param_of,
             lists: ContactLists::default(),
             gathered: Vec::new(),
+            balance: Balance::default(),
             _law: PhantomData,
         }
     }

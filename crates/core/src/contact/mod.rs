@@ -76,6 +76,7 @@ macro_rules! dispatch_law_class {
 }
 pub(crate) use dispatch_law_class;
 
+mod balance;
 #[allow(unsafe_code)]
 pub mod column;
 pub mod friction;

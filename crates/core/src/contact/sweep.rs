@@ -1,5 +1,6 @@
 //! The fused pass of a scene's single law class: the blocks are cut into
-//! one contiguous range per thread, and each range is swept in block order —
+//! one contiguous range per thread (at equal measured cost:
+//! [`super::balance`]), and each range is swept in block order —
 //! the block's contacts, their partner shares added straight into the
 //! partners' sums where no other range writes them (from block `free` on),
 //! else gathered from the records (where all of a block's shares come from
@@ -22,6 +23,7 @@
 //! and the state's columns and the opening's block slices are made here
 //! from the same raw pointers.
 
+use super::balance::{note, Balance};
 use super::column::Column;
 use super::kernel::{compute_block, gather_into, KernelState, Store};
 use super::prefetch::fetch_block;
@@ -35,6 +37,7 @@ use crate::walls::WallFace;
 use rayon::prelude::*;
 use std::marker::PhantomData;
 use std::sync::OnceLock;
+use std::time::Instant;
 
 /// What the next step's opening needs besides the particle store.
 #[derive(Debug, Clone, Copy)]
@@ -69,6 +72,8 @@ pub(super) struct ClassData<'a> {
     pub param_of: &'a [u32],
     /// Per block: gathered in the pass.
     pub gathered: &'a mut Vec<bool>,
+    /// Where the pass cuts the blocks into ranges.
+    pub balance: &'a mut Balance,
 }
 
 impl ClassData<'_> {
@@ -79,6 +84,7 @@ impl ClassData<'_> {
             params: self.params,
             param_of: self.param_of,
             gathered: &mut *self.gathered,
+            balance: &mut *self.balance,
         }
     }
 }
@@ -102,6 +108,7 @@ pub(super) fn pass<L: NormalLaw, T: TangentialMode, R: RollingMode>(
         params,
         param_of,
         gathered,
+        balance,
     } = c;
     let stride = lists.layout.stride();
     let ContactLists {
@@ -117,15 +124,16 @@ pub(super) fn pass<L: NormalLaw, T: TangentialMode, R: RollingMode>(
     let chunks = chunks.clamp(1, nb.max(1));
     gathered.clear();
     gathered.resize(nb, false);
-    // Cut blocks, records, flags and particle arrays (torque as long as
-    // force) at the same places.
+    // Cut blocks, records, flags, estimates and particle arrays (torque as
+    // long as force) at the same places.
+    let cuts = balance.cuts(nb, chunks);
     let mut pieces = Vec::with_capacity(chunks);
     let (mut blk_rest, mut out_rest) = (&mut blocks[..], &mut out[..]);
     let (mut f_rest, mut t_rest) = (&mut force[..], &mut torque[..]);
     let mut g_rest = &mut gathered[..];
-    let mut lo = 0;
-    for c in 0..chunks {
-        let hi = (c + 1) * nb / chunks;
+    let mut c_rest = balance.range((0, nb));
+    for w in cuts.windows(2) {
+        let (lo, hi) = (w[0], w[1]);
         let (b, bt) = blk_rest.split_at_mut(hi - lo);
         let records: usize = b.iter().map(|k| k.partner.len()).sum();
         let (o, ot) = out_rest.split_at_mut(records * stride);
@@ -133,19 +141,22 @@ pub(super) fn pass<L: NormalLaw, T: TangentialMode, R: RollingMode>(
         let (f, ft) = f_rest.split_at_mut(np);
         let (t, tt) = t_rest.split_at_mut(np);
         let (g, gt) = g_rest.split_at_mut(hi - lo);
-        pieces.push((lo, b, o, f, t, g));
-        (blk_rest, out_rest, f_rest, t_rest, g_rest) = (bt, ot, ft, tt, gt);
-        lo = hi;
+        let (c, ct) = c_rest.split_at_mut(hi - lo);
+        pieces.push((lo, b, o, (f, t), g, c));
+        (blk_rest, out_rest, f_rest, t_rest, g_rest, c_rest) = (bt, ot, ft, tt, gt, ct);
     }
+    // Each block's time is measured where there are ranges to balance.
+    let timed = chunks > 1;
     let (rev_offsets, rev, gather_from) = (&rev_offsets[..], &rev[..], &gather_from[..]);
     let reach = &reach[..];
     pieces
         .into_par_iter()
-        .for_each(|(lo, blks, out, force, torque, gathered)| {
+        .for_each(|(lo, blks, out, (force, torque), gathered, cost)| {
             // The first block of this range that no lower range reads.
             let free = reach[..lo].iter().max().map_or(0, |&r| r as usize + 1);
             let base = blks.first().map_or(0, |k| k.out_start * stride);
             let mut at = 0;
+            let mut clock = timed.then(Instant::now);
             for l in 0..blks.len() {
                 if let Some(next) = blks.get(l + 1) {
                     fetch_block(next);
@@ -192,6 +203,11 @@ pub(super) fn pass<L: NormalLaw, T: TangentialMode, R: RollingMode>(
                         // their own first block; b is opened only here.
                         unsafe { o.open(b, &mut force[p0..p1], &mut torque[p0..p1]) };
                     }
+                }
+                if let Some(t0) = clock {
+                    let now = Instant::now();
+                    note(&mut cost[l], now - t0);
+                    clock = Some(now);
                 }
             }
         });

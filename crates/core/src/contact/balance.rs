@@ -1,0 +1,104 @@
+//! Where the fused pass cuts the blocks into one contiguous range per
+//! thread: at equal measured cost, not at equal block counts.
+//!
+//! Blocks cost unequal time: the floor's particles have wall contacts (the
+//! scalar wall kernel), a range's last blocks write records for partners
+//! in the next range, and the coordination varies with depth. Cut at equal
+//! block counts, the bench bed's lower range took 18 % longer than the
+//! upper one on two threads, and the upper thread waited. Each block's
+//! time is measured in the pass and smoothed over steps; the next pass
+//! cuts at equal shares of the summed estimate. Where the cuts fall
+//! changes no result (every particle's sums have the same terms in the
+//! same order on any cut: [`super::sweep`]), only which thread does what.
+
+use std::time::Duration;
+
+/// A step's measured time of a block enters its estimate with this weight.
+const WEIGHT: f64 = 0.25;
+
+/// A measured time counts at most this multiple of the estimate (a thread
+/// the host held off the processor for a while must not move the cuts far).
+const CLAMP: f64 = 3.0;
+
+/// The smoothed time of each block, from the passes so far.
+#[derive(Debug, Default, Clone)]
+pub(crate) struct Balance {
+    /// Per block: its estimated time \[s\] (negative: not measured yet).
+    cost: Vec<f64>,
+}
+
+impl Balance {
+    /// The boundaries of `chunks` contiguous ranges of `nb` blocks (first
+    /// 0, last `nb`, non-decreasing): at equal block counts until every
+    /// block has an estimate (or when the block count changed), then at
+    /// equal shares of the estimated time. Makes room for the estimates.
+    pub(crate) fn cuts(&mut self, nb: usize, chunks: usize) -> Vec<usize> {
+        if self.cost.len() != nb {
+            self.cost = vec![-1.0; nb];
+        }
+        let equal = (0..=chunks).map(|c| c * nb / chunks).collect();
+        if chunks < 2 || self.cost.iter().any(|&c| c < 0.0) {
+            return equal;
+        }
+        let total: f64 = self.cost.iter().sum();
+        let mut cuts = Vec::with_capacity(chunks + 1);
+        cuts.push(0);
+        let (mut sum, mut b) = (0.0, 0);
+        for c in 1..chunks {
+            let target = total * c as f64 / chunks as f64;
+            // The boundary nearest the target: past block b while the sum
+            // after it lies closer to the target than the sum before it.
+            while b < nb && sum + self.cost[b] - target < target - sum {
+                sum += self.cost[b];
+                b += 1;
+            }
+            cuts.push(b);
+        }
+        cuts.push(nb);
+        cuts
+    }
+
+    /// The estimates of the blocks of one range, to be written by it.
+    pub(crate) fn range(&mut self, cuts: (usize, usize)) -> &mut [f64] {
+        &mut self.cost[cuts.0..cuts.1]
+    }
+}
+
+/// Folds a block's measured time `t` into its estimate `cost`.
+pub(crate) fn note(cost: &mut f64, t: Duration) {
+    let t = t.as_secs_f64();
+    *cost = if *cost < 0.0 {
+        t
+    } else {
+        (1.0 - WEIGHT) * *cost + WEIGHT * t.min(CLAMP * *cost)
+    };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cuts_at_equal_counts_until_measured_then_at_equal_time() {
+        let mut b = Balance::default();
+        assert_eq!(b.cuts(10, 2), vec![0, 5, 10]);
+        // The first four blocks cost three times the others: 12 against 6,
+        // so half the total (9) lies after block 3 (3 + 3 + 3 = 9).
+        for (k, c) in b.range((0, 10)).iter_mut().enumerate() {
+            note(c, Duration::from_secs_f64(if k < 4 { 3.0 } else { 1.0 }));
+        }
+        assert_eq!(b.cuts(10, 2), vec![0, 3, 10]);
+        assert_eq!(b.cuts(10, 1), vec![0, 10]);
+        // A new block count starts over at equal counts.
+        assert_eq!(b.cuts(9, 3), vec![0, 3, 6, 9]);
+    }
+
+    #[test]
+    fn a_single_long_measurement_moves_an_estimate_by_a_bounded_step() {
+        let mut c = -1.0;
+        note(&mut c, Duration::from_millis(2));
+        note(&mut c, Duration::from_millis(200));
+        // 0.75 × 2 + 0.25 × min(200, 3 × 2) = 3 ms.
+        assert!((c - 3.0e-3).abs() < 1e-12, "{c}");
+    }
+}
