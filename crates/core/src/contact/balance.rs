@@ -58,9 +58,10 @@ impl Balance {
         cuts
     }
 
-    /// The estimates of the blocks of one range, to be written by it.
-    pub(crate) fn range(&mut self, cuts: (usize, usize)) -> &mut [f64] {
-        &mut self.cost[cuts.0..cuts.1]
+    /// Every block's estimate, for the ranges to fold their times into
+    /// ([`note`]).
+    pub(crate) fn estimates(&mut self) -> &mut [f64] {
+        &mut self.cost
     }
 }
 
@@ -84,7 +85,7 @@ mod tests {
         assert_eq!(b.cuts(10, 2), vec![0, 5, 10]);
         // The first four blocks cost three times the others: 12 against 6,
         // so half the total (9) lies after block 3 (3 + 3 + 3 = 9).
-        for (k, c) in b.range((0, 10)).iter_mut().enumerate() {
+        for (k, c) in b.estimates().iter_mut().enumerate() {
             note(c, Duration::from_secs_f64(if k < 4 { 3.0 } else { 1.0 }));
         }
         assert_eq!(b.cuts(10, 2), vec![0, 3, 10]);

@@ -131,7 +131,7 @@ pub(super) fn pass<L: NormalLaw, T: TangentialMode, R: RollingMode>(
     let (mut blk_rest, mut out_rest) = (&mut blocks[..], &mut out[..]);
     let (mut f_rest, mut t_rest) = (&mut force[..], &mut torque[..]);
     let mut g_rest = &mut gathered[..];
-    let mut c_rest = balance.range((0, nb));
+    let mut c_rest = balance.estimates();
     for w in cuts.windows(2) {
         let (lo, hi) = (w[0], w[1]);
         let (b, bt) = blk_rest.split_at_mut(hi - lo);
