@@ -1115,6 +1115,12 @@ impl Simulation {
     pub fn max_overlap_ratio(&self) -> f64 {
         self.stats.max_overlap
     }
+    /// The particle (input index) of [`Self::max_overlap_ratio`]: of equal
+    /// ratios, the first met in the kernels' fixed order (0 without contacts).
+    pub fn max_overlap_particle(&self) -> usize {
+        let at = self.particles.id.get(self.stats.max_overlap_particle);
+        at.map_or(0, |&id| id as usize)
+    }
     /// Deduplicated guard warnings.
     pub fn warnings(&self) -> &[String] {
         self.guards.warnings()

@@ -21,8 +21,16 @@ fn scene_text(threads: usize) -> String {
 }
 
 /// Positions, velocities, angular velocities (as bits), rebuilds and the
-/// energy books (kinetic, elastic, friction, damping) after the run.
-type State = (Vec<[u64; 3]>, Vec<[u64; 3]>, Vec<[u64; 3]>, u64, [u64; 4]);
+/// energy books (kinetic, elastic, friction, damping) after the run, and
+/// the largest overlap ratio (bits) and its particle after every 10 steps.
+type State = (
+    Vec<[u64; 3]>,
+    Vec<[u64; 3]>,
+    Vec<[u64; 3]>,
+    u64,
+    [u64; 4],
+    Vec<(u64, usize)>,
+);
 
 fn run(wide: bool, grains: usize, threads: usize) -> State {
     set_wide_kernel(wide);
@@ -45,8 +53,13 @@ fn run(wide: bool, grains: usize, threads: usize) -> State {
     let mut sim = sim(&s);
     // Steps in runs of 10: the last step of each sums the elastic energy
     // (the kernel's `ENERGY` variant), the others do not.
+    let mut peaks = Vec::new();
     for _ in 0..60 {
         sim.step(10).unwrap();
+        peaks.push((
+            sim.max_overlap_ratio().to_bits(),
+            sim.max_overlap_particle(),
+        ));
     }
     let e = sim.energy();
     let bits = |v: Vec<[f64; 3]>| v.iter().map(|x| x.map(f64::to_bits)).collect();
@@ -56,6 +69,7 @@ fn run(wide: bool, grains: usize, threads: usize) -> State {
         bits(sim.angular_velocities()),
         sim.rebuild_count(),
         [e.kinetic, e.elastic, e.friction, e.damping].map(f64::to_bits),
+        peaks,
     )
 }
 

@@ -20,6 +20,10 @@ const WEIGHT: f64 = 0.25;
 /// the host held off the processor for a while must not move the cuts far).
 const CLAMP: f64 = 3.0;
 
+/// The clamp's least estimate \[s\] (an estimate measured as 0 by a coarse
+/// clock still grows).
+const FLOOR: f64 = 1e-9;
+
 /// The smoothed time of each block, from the passes so far.
 #[derive(Debug, Default, Clone)]
 pub(crate) struct Balance {
@@ -36,11 +40,12 @@ impl Balance {
         if self.cost.len() != nb {
             self.cost = vec![-1.0; nb];
         }
+        debug_assert!(chunks >= 1, "no range to cut into");
         let equal = (0..=chunks).map(|c| c * nb / chunks).collect();
-        if chunks < 2 || self.cost.iter().any(|&c| c < 0.0) {
+        let total: f64 = self.cost.iter().sum();
+        if chunks < 2 || self.cost.iter().any(|&c| c < 0.0) || total <= 0.0 {
             return equal;
         }
-        let total: f64 = self.cost.iter().sum();
         let mut cuts = Vec::with_capacity(chunks + 1);
         cuts.push(0);
         let (mut sum, mut b) = (0.0, 0);
@@ -71,7 +76,7 @@ pub(crate) fn note(cost: &mut f64, t: Duration) {
     *cost = if *cost < 0.0 {
         t
     } else {
-        (1.0 - WEIGHT) * *cost + WEIGHT * t.min(CLAMP * *cost)
+        (1.0 - WEIGHT) * *cost + WEIGHT * t.min(CLAMP * cost.max(FLOOR))
     };
 }
 
@@ -92,6 +97,21 @@ mod tests {
         assert_eq!(b.cuts(10, 1), vec![0, 10]);
         // A new block count starts over at equal counts.
         assert_eq!(b.cuts(9, 3), vec![0, 3, 6, 9]);
+    }
+
+    #[test]
+    fn an_estimate_measured_as_zero_still_grows() {
+        let mut c = -1.0;
+        note(&mut c, Duration::ZERO);
+        note(&mut c, Duration::from_millis(5));
+        assert!(c > 0.0, "{c}");
+        // Every estimate zero: equal counts.
+        let mut b = Balance::default();
+        b.cuts(4, 2);
+        b.estimates()
+            .iter_mut()
+            .for_each(|c| note(c, Duration::ZERO));
+        assert_eq!(b.cuts(4, 2), vec![0, 2, 4]);
     }
 
     #[test]

@@ -56,7 +56,7 @@ use super::{ContactStats, V3};
 use crate::materials::PairParams;
 use crate::neighbors::verlet::ContactBlock;
 use drain::{close, drain};
-use lanes::{lanes8, Lanes, Law};
+use lanes::{lanes8, Lanes, Law, Peak};
 use std::sync::atomic::{AtomicU8, Ordering};
 use triage::{triage, Touching};
 
@@ -179,6 +179,8 @@ pub(super) fn compute_block<const ENERGY: bool>(
     };
     let mut r = Lanes::new();
     let mut stats = ContactStats::default();
+    // The particle contacts' largest overlap (the walls' is in `stats`).
+    let mut peak = Peak::default();
     let (mut fi, mut ti) = (V3::zeros(), V3::zeros());
     // `l`: the particle whose sums are open; `o`: the owner cursor.
     let (mut l, mut o) = (0, 0);
@@ -240,7 +242,8 @@ pub(super) fn compute_block<const ENERGY: bool>(
             // the length of `hist` (`3 total` fits an i32: asserted above)
             // and half that of `out`; `g + 8 ≤ ROOM` (`ready < ROOM`).
             let sums = (store, force.len());
-            unsafe { lanes8::<ENERGY>(st, (hist, out), &touching, g, &law, sums, &mut r) };
+            let terms = (&mut r, &mut peak);
+            unsafe { lanes8::<ENERGY>(st, (hist, out), &touching, g, &law, sums, terms) };
         }
         // The touching slots in slot order: their books and sums, after the
         // wall contacts and the sums of every particle before their owner.
@@ -255,6 +258,7 @@ pub(super) fn compute_block<const ENERGY: bool>(
         (fi, ti) = (V3::zeros(), V3::zeros());
         l += 1;
     }
+    peak.merge_into(&mut stats);
     blk.stats = stats;
     (blk.hist_t, blk.partner, blk.offsets) = (hist_t, partner_v, offsets_v);
 }

@@ -6,9 +6,7 @@
 use super::lanes::Lanes;
 use super::triage::Touching;
 use super::{L, R, ROOM, T};
-use crate::contact::kernel::{
-    note_overlap, share, store_sums, wall_contacts, ClassParams, KernelState, Store,
-};
+use crate::contact::kernel::{share, store_sums, wall_contacts, ClassParams, KernelState, Store};
 use crate::contact::{ContactStats, V3};
 use crate::neighbors::verlet::ContactBlock;
 
@@ -70,7 +68,6 @@ pub(super) fn drain<const ENERGY: bool>(
             stats.elastic += r.stored[e];
         }
         stats.contacts += 1;
-        note_overlap(stats, r.delta[e], r.r_min[e], i);
         fi += v(&r.force);
         ti += v(&r.t_i);
         // The partner's share: the terms of its record.

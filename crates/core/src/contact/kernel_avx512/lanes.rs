@@ -10,7 +10,7 @@ use super::window::{owners_gather, owners_window};
 use super::{LANES, ROOM};
 use crate::contact::column::Column;
 use crate::contact::kernel::{KernelState, Store};
-use crate::contact::V3;
+use crate::contact::{ContactStats, V3};
 use std::arch::x86_64::*;
 
 /// The pair numbers the lanes read (one material pair), with the scalar
@@ -33,8 +33,6 @@ pub(super) struct Lanes {
     pub(super) t_i: [[f64; ROOM]; 3],
     /// The partner's torque (its share: `−force` and this).
     pub(super) t_j: [[f64; ROOM]; 3],
-    pub(super) delta: [f64; ROOM],
-    pub(super) r_min: [f64; ROOM],
     pub(super) energy_n: [f64; ROOM],
     pub(super) damp_n: [f64; ROOM],
     /// `old_stored · ΔS_t/S_t`, taken from friction.
@@ -56,8 +54,6 @@ impl Lanes {
             force: z3,
             t_i: z3,
             t_j: z3,
-            delta: z,
-            r_min: z,
             energy_n: z,
             damp_n: z,
             change: z,
@@ -91,7 +87,7 @@ pub(super) unsafe fn lanes8<const ENERGY: bool>(
     g: usize,
     law: &Law,
     (store, len): (Store, usize),
-    r: &mut Lanes,
+    (r, peak): (&mut Lanes, &mut Peak),
 ) {
     let valid = ((1u32 << LANES.min(t.len - g)) - 1) as __mmask8;
     let zero = _mm512_setzero_pd();
@@ -263,8 +259,11 @@ pub(super) unsafe fn lanes8<const ENERGY: bool>(
             }
         }
     }
-    put(&mut r.delta, g, delta);
-    put(&mut r.r_min, g, _mm512_min_pd(ri, rj));
+    peak.note(
+        _mm512_div_pd(delta, _mm512_min_pd(ri, rj)),
+        valid,
+        &t.ii[g..],
+    );
     put(&mut r.damp_n, g, damp_n);
     put(&mut r.change, g, change);
     put(&mut r.work, g, work);
@@ -272,6 +271,54 @@ pub(super) unsafe fn lanes8<const ENERGY: bool>(
     if ENERGY {
         put(&mut r.energy_n, g, mul(mul(set(0.4), f_el), delta));
         put(&mut r.stored, g, stored);
+    }
+}
+
+/// The largest overlap ratio `δ / min(r_i, r_j)` of the particle contacts
+/// met so far in a block, and its owner: the first contact in slot order
+/// that exceeds every one before it, as the scalar kernel's
+/// [`crate::contact::kernel::note_overlap`] finds it (which skips the
+/// division where it cannot win, and yields the same).
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct Peak {
+    pub(super) ratio: f64,
+    pub(super) particle: usize,
+}
+
+impl Peak {
+    /// Notes a group's ratios `ratio` in the lanes of `valid`, whose owners
+    /// are `ii[..8]`. A lane wins only above the largest so far (`>`: a
+    /// NaN never wins); few groups hold one, so they are looked at one by
+    /// one, in lane order, only then.
+    #[inline]
+    #[target_feature(enable = "avx512f,avx512dq")]
+    fn note(&mut self, ratio: __m512d, valid: __mmask8, ii: &[u32]) {
+        let up = _mm512_mask_cmp_pd_mask::<_CMP_GT_OQ>(valid, ratio, set(self.ratio));
+        if up == 0 {
+            return;
+        }
+        let mut lanes = [0.0; LANES];
+        // SAFETY: eight f64 (an unaligned store).
+        unsafe { _mm512_storeu_pd(lanes.as_mut_ptr(), ratio) };
+        for (q, &x) in lanes.iter().enumerate() {
+            if up >> q & 1 != 0 && x > self.ratio {
+                (self.ratio, self.particle) = (x, ii[q] as usize);
+            }
+        }
+    }
+
+    /// The block's books `stats`, whose largest overlap so far is its wall
+    /// contacts', with the particle contacts' peak merged in: the larger
+    /// wins, and of equals the one the scalar kernel meets first — a
+    /// particle's own contacts come before its wall contacts, which come
+    /// before the next particle's contacts.
+    pub(super) fn merge_into(self, stats: &mut ContactStats) {
+        let first = self.particle <= stats.max_overlap_particle;
+        if self.ratio > stats.max_overlap
+            || (self.ratio == stats.max_overlap && self.ratio > 0.0 && first)
+        {
+            (stats.max_overlap, stats.max_overlap_particle) = (self.ratio, self.particle);
+        }
     }
 }
 
@@ -349,6 +396,80 @@ impl Narrow {
                 y: _mm512_maskz_div_pd(self.mask, a.y, s),
                 z: _mm512_maskz_div_pd(self.mask, a.z, s),
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::kernel::note_overlap;
+
+    /// Particle contacts `(owner, δ, r)` in slot order and, per particle,
+    /// wall contacts `(δ, r)` after its own: the peak of the lanes merged
+    /// with the walls' equals the scalar kernel's single pass over all, on
+    /// ties within a group, across groups, between a wall and a particle
+    /// contact (either first), a NaN, and a group cut short.
+    #[test]
+    fn peak_matches_the_scalar_pass_on_ties_and_nan() {
+        if !super::super::detected() {
+            return;
+        }
+        let pp: Vec<(u32, f64, f64)> = vec![
+            (0, 0.02, 1.0),
+            (0, 0.05, 1.0),
+            (1, 0.05, 1.0),
+            (1, f64::NAN, 1.0),
+            (2, 0.1, 2.0),
+            (2, 0.04, 1.0),
+            (3, 0.06, 1.0),
+            (3, 0.06, 1.0),
+            (4, 0.05, 1.0),
+            (5, 0.08, 1.0),
+            (6, 0.08, 1.0),
+        ];
+        for walls in [
+            vec![],
+            vec![(2, 0.08, 1.0)],
+            vec![(5, 0.08, 1.0)],
+            vec![(6, 0.08, 1.0)],
+            vec![(1, 0.3, 2.0)],
+        ] {
+            // The scalar pass: each particle's contacts, then its walls.
+            let mut want = ContactStats::default();
+            for l in 0..8 {
+                for &(i, d, r) in pp.iter().filter(|c| c.0 == l) {
+                    note_overlap(&mut want, d, r, i as usize);
+                }
+                for &(_, d, r) in walls.iter().filter(|w| w.0 == l) {
+                    note_overlap(&mut want, d, r, l as usize);
+                }
+            }
+            // The lanes: groups of eight, the walls on their own.
+            let mut got = ContactStats::default();
+            for &(l, d, r) in &walls {
+                note_overlap(&mut got, d, r, l as usize);
+            }
+            let mut peak = Peak::default();
+            for group in pp.chunks(LANES) {
+                let (mut ii, mut dd, mut rr) = ([0u32; LANES], [0.0; LANES], [1.0; LANES]);
+                for (q, &(i, d, r)) in group.iter().enumerate() {
+                    (ii[q], dd[q], rr[q]) = (i, d, r);
+                }
+                let valid = ((1u32 << group.len()) - 1) as __mmask8;
+                // SAFETY: the processor has the features (above); eight f64 each.
+                unsafe {
+                    let ratio =
+                        _mm512_div_pd(_mm512_loadu_pd(dd.as_ptr()), _mm512_loadu_pd(rr.as_ptr()));
+                    peak.note(ratio, valid, &ii);
+                }
+            }
+            peak.merge_into(&mut got);
+            assert_eq!(
+                (got.max_overlap.to_bits(), got.max_overlap_particle),
+                (want.max_overlap.to_bits(), want.max_overlap_particle),
+                "walls {walls:?}"
+            );
         }
     }
 }

@@ -247,15 +247,16 @@ mod tests {
     use super::*;
 
     /// `gather3` gives each valid lane its vector and +0 elsewhere, for
-    /// indices at both ends of the array and invalid lanes whose indices
-    /// lie far outside it.
+    /// indices at both ends of the array in both halves of the register
+    /// (the upper half's load starts four f64 below its vector) and
+    /// invalid lanes whose indices lie far outside it.
     #[test]
     fn gather3_moves_each_lane_its_vector() {
         if !super::super::detected() {
             return;
         }
         let a: Vec<f64> = (0..30).map(|k| 1.0 + k as f64).collect();
-        let idx: [u32; LANES] = [27, 0, 3, u32::MAX / 2, 12, 27, 9_999_999, 6];
+        let idx: [u32; LANES] = [27, 3, 6, u32::MAX / 2, 12, 27, 9_999_999, 0];
         let valid: __mmask8 = 0b1011_0111;
         // SAFETY: the processor has the features (above); every valid
         // lane's index is `3 j` with `j < 10`, the array's length in V3.
