@@ -460,11 +460,7 @@ impl Simulation {
             }
         }
         // (A split re-sorts the particles: the id is taken before.)
-        let overlap_id = self
-            .particles
-            .id
-            .get(self.stats.max_overlap_particle)
-            .map_or(0, |&id| id as usize);
+        let overlap_id = self.max_overlap_particle();
         let released = self.crush();
         let s = self.stats;
         if energy {

@@ -20,9 +20,11 @@
 //! chunk's; each slot's spring and, where someone reads them, its records,
 //! turned from lanes into pieces of rows by permutes, are written by masked
 //! stores, not scattered); the order-dependent sums (each particle's force
-//! and torque, the block's books, the largest overlap) are then added
-//! entry by entry in slot order by scalar code, as the scalar kernel adds
-//! them, with each particle's wall contacts after its particle contacts.
+//! and torque, the block's books) are then added entry by entry in slot
+//! order by scalar code, as the scalar kernel adds them, with each
+//! particle's wall contacts after its particle contacts; the largest
+//! overlap is kept per group in the lanes and merged with the walls' in
+//! the scalar kernel's order at the block's end (`lanes::Peak`).
 //! `tests/wide_kernel.rs` runs a dense frictional bed through both paths
 //! and compares the states bit for bit.
 //!

@@ -29,9 +29,10 @@ pub(super) fn close<const ENERGY: bool>(
     stats
 }
 
-/// The touching entries `0..ready` of `t` (their terms in `r`) in slot order: each one's books and its owner's sums
-/// added after the particles before its owner are closed, and its partner's
-/// share where the partner takes it straight ([`share`]). `open`: the particle `l` whose sums `fi`,
+/// The touching entries `0..ready` of `t` (their terms in `r`) in slot
+/// order: each one's books and its owner's sums added after the particles
+/// before its owner are closed, and its partner's share where the partner
+/// takes it straight ([`share`]). `open`: the particle `l` whose sums `fi`,
 /// `ti` are open and the books `s`, as they end, returned.
 #[inline(always)]
 pub(super) fn drain<const ENERGY: bool>(

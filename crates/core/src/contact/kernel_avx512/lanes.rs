@@ -72,7 +72,7 @@ impl Lanes {
 /// `hist[k]`, its records into `out[2k]` (the force) and `out[2k + 1]` (the
 /// partner's torque) where someone reads them ([`Store::writes_record`]
 /// with the `len` sums of `store`), the terms of the sums into entries
-/// `g..` of `r`.
+/// `g..` of `r`, and the slots' overlap ratios into `peak`.
 ///
 /// # Safety
 /// The processor has AVX-512F, AVX-512DQ and AVX2; every owner and partner
@@ -259,11 +259,7 @@ pub(super) unsafe fn lanes8<const ENERGY: bool>(
             }
         }
     }
-    peak.note(
-        _mm512_div_pd(delta, _mm512_min_pd(ri, rj)),
-        valid,
-        &t.ii[g..],
-    );
+    peak.note(div(delta, _mm512_min_pd(ri, rj)), valid, &t.ii[g..]);
     put(&mut r.damp_n, g, damp_n);
     put(&mut r.change, g, change);
     put(&mut r.work, g, work);
@@ -281,7 +277,9 @@ pub(super) unsafe fn lanes8<const ENERGY: bool>(
 /// division where it cannot win, and yields the same).
 #[derive(Debug, Clone, Copy, Default)]
 pub(super) struct Peak {
+    /// The largest ratio so far (0 before any contact).
     pub(super) ratio: f64,
+    /// Its owner (internal index).
     pub(super) particle: usize,
 }
 

@@ -165,16 +165,16 @@ pub(super) fn keep3(mask: __mmask8, a: W3) -> W3 {
 #[inline]
 #[target_feature(enable = "avx512f,avx512dq,avx2")]
 pub(super) unsafe fn gather3(base: *const f64, idx3: __m256i, valid: __mmask8) -> W3 {
-    let mut at = [0u32; LANES];
+    let mut idx = [0u32; LANES];
     // SAFETY: eight u32 (an unaligned store).
-    unsafe { _mm256_storeu_si256(at.as_mut_ptr().cast(), idx3) };
+    unsafe { _mm256_storeu_si256(idx.as_mut_ptr().cast(), idx3) };
     // Lanes q and q + 4's x, y, z (and +0) in the halves of a register:
     // a masked load reads only the elements of its mask, and a lane off
     // `valid` reads none (no fault, whatever its index), so the addresses
     // are only formed, by wrapping arithmetic.
     let pair = |q: usize| {
         let on = |q: usize, mask: __mmask8| if valid >> q & 1 != 0 { mask } else { 0 };
-        let at = |q: usize| base.wrapping_add(at[q] as usize);
+        let at = |q: usize| base.wrapping_add(idx[q] as usize);
         // SAFETY: the caller's contract: a valid lane's three f64 lie in
         // the array (elements 0..3 of the first load, 4..7 of the second
         // at four f64 below); the others are masked off.
