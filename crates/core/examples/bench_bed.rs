@@ -14,7 +14,12 @@
 //! `--skin S` overrides `simulation.skin`; `--shake V` adds random velocity
 //! components uniform in ±V m/s to the settled bed (a dynamic scene, written
 //! to `generated/*.shake.csv`); `--digest` prints a hash of the final state.
+//! On more than one thread a line `per pass:` before the rates says where
+//! the contact passes' time went ([`PassTiming`]): the busiest and the
+//! mean thread's range (their ratio: the load imbalance), the pass's start
+//! and join beyond the busiest range, and the openings after the pass.
 
+use soilpen_core::contact::PassTiming;
 use soilpen_core::scene::{write_particle_csv, CsvParticle, Scene, TimeStepSpec};
 use soilpen_core::Simulation;
 use std::path::{Path, PathBuf};
@@ -228,6 +233,26 @@ fn cpu_seconds() -> Option<f64> {
     Some(ticks / 100.0)
 }
 
+/// Where the timed steps' contact passes on more than one thread spent
+/// their time (the difference of the sums `a` before and `b` after), per
+/// pass, against the step's `step` seconds: the losses of the scaling.
+fn print_pass_timing(a: PassTiming, b: PassTiming, step: f64) {
+    let passes = b.passes - a.passes;
+    if passes == 0 {
+        return;
+    }
+    let per = |x: f64, y: f64| (x - y) / passes as f64 * 1e3;
+    let (busiest, mean) = (per(b.busiest, a.busiest), per(b.mean, a.mean));
+    println!(
+        "  per pass: busiest thread {busiest:.3} ms, mean {mean:.3} ms (imbalance {:.1} %), \
+         start and join {:.3} ms, openings after it {:.3} ms; {passes} passes, step {:.3} ms",
+        100.0 * (busiest / mean - 1.0),
+        per(b.wall, a.wall) - busiest,
+        per(b.after, a.after),
+        step * 1e3
+    );
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let steps: u64 = args.iter().find_map(|s| s.parse().ok()).unwrap_or(1000);
@@ -274,9 +299,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mut sim = Simulation::new(&scene, &bench_dir())?;
         sim.step(20)?; // warm caches and the pool
         let rebuilds = sim.rebuild_count();
+        let timing0 = sim.pass_timing();
         let (t0, c0) = (Instant::now(), cpu_seconds());
         sim.step(steps)?;
         let wall = t0.elapsed().as_secs_f64();
+        print_pass_timing(timing0, sim.pass_timing(), wall / steps as f64);
         let cpu = cpu_seconds().zip(c0).map(|(a, b)| a - b);
         let n = sim.particle_count();
         let rate = n as f64 * steps as f64 / wall;

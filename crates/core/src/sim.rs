@@ -13,7 +13,7 @@ use crate::contact::column::Column;
 use crate::contact::history;
 use crate::contact::kernel::{make_class, ContactClass, KernelState};
 use crate::contact::sweep::{OpenArgs, SceneArgs};
-use crate::contact::{ContactStats, V3};
+use crate::contact::{ContactStats, PassTiming, V3};
 use crate::crushing::Crushing;
 use crate::energy::{self, EnergyBooks, EnergyReport};
 use crate::guards::{At, Guards};
@@ -1120,6 +1120,15 @@ impl Simulation {
     /// Deduplicated guard warnings.
     pub fn warnings(&self) -> &[String] {
         self.guards.warnings()
+    }
+    /// Where the contact passes on more than one thread spent their time
+    /// since assembly (busiest and mean thread, waiting, the openings
+    /// after the passes; all zero on one thread): the thread scaling's
+    /// losses, as `bench_bed` reports them.
+    pub fn pass_timing(&self) -> PassTiming {
+        self.classes
+            .iter()
+            .fold(PassTiming::default(), |t, c| t.merged(c.pass_timing()))
     }
     /// Worker threads of the pool.
     pub fn threads(&self) -> usize {

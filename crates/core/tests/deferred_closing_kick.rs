@@ -6,6 +6,7 @@
 
 mod common;
 use common::*;
+use soilpen_core::contact::PassTiming;
 use soilpen_core::scene::{ParticleSpec, Scene};
 use soilpen_core::{EngineError, Simulation};
 
@@ -91,6 +92,28 @@ fn a_frictional_bed_in_one_call_equals_single_steps() {
     one_call_agrees_with_single_steps(&lattice_scene(&law, 600, 1), 400);
     // Eight blocks on three threads: blocks opened in the pass and after it.
     one_call_agrees_with_single_steps(&lattice_scene(&law, 2000, 3), 200);
+}
+
+/// On three threads every step's pass runs in three ranges and is timed,
+/// each range inside its pass (so the sums keep `wall ≥ busiest ≥ mean`);
+/// on one thread nothing is timed.
+#[test]
+fn passes_in_several_ranges_are_timed_and_one_range_is_not() {
+    let law = hertz_mindlin("sand", "sand", 0.5, 0.5);
+    let mut three = sim(&lattice_scene(&law, 2000, 3));
+    three.step(40).unwrap();
+    let t = three.pass_timing();
+    // The forces at the start, then each step's (fused or not).
+    assert_eq!(t.passes, 41);
+    assert!(t.mean > 0.0, "{t:?}");
+    // (`mean` is a sum divided by three: within rounding of the largest.)
+    assert!(t.busiest >= t.mean * (1.0 - 1e-12), "{t:?}");
+    assert!(t.wall >= t.busiest, "{t:?}");
+    // The fused steps open the upper ranges' first blocks after the pass.
+    assert!(t.after > 0.0, "{t:?}");
+    let mut one = sim(&lattice_scene(&law, 2000, 1));
+    one.step(40).unwrap();
+    assert_eq!(one.pass_timing(), PassTiming::default());
 }
 
 /// Frictionless: no torque, so no rotation is integrated.

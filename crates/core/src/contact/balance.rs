@@ -29,6 +29,57 @@ const FLOOR: f64 = 1e-9;
 pub(crate) struct Balance {
     /// Per block: its estimated time \[s\] (negative: not measured yet).
     cost: Vec<f64>,
+    /// Where the passes in more than one range spent their time.
+    pub(crate) timing: PassTiming,
+}
+
+/// Where the fused passes that ran in more than one range (on more than
+/// one thread) spent their time, summed over those passes \[s\]: how far
+/// the threads' ranges came out unequal and how long the pass waited on
+/// the threads beyond its busiest range. All zero on one thread.
+///
+/// `wall ≥ busiest ≥ mean` pass by pass: each range's time is measured
+/// inside the pass's. `busiest / mean − 1` is the load imbalance (the
+/// share of the work that the other threads waited for), `wall − busiest`
+/// the pass's start and end on the pool (waking and joining the threads);
+/// `after` is the opening of the blocks the pass could not open (a range's
+/// first blocks, which the range below still read: one thread's work
+/// while the others wait, see [`super::sweep`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PassTiming {
+    /// Passes timed.
+    pub passes: u64,
+    /// Their wall time, from the cut into ranges to the last range's end.
+    pub wall: f64,
+    /// Per pass, its busiest range's time.
+    pub busiest: f64,
+    /// Per pass, the mean of its ranges' times.
+    pub mean: f64,
+    /// The openings after the passes.
+    pub after: f64,
+}
+
+impl PassTiming {
+    /// Adds a pass whose ranges took `ranges` (at least two) and which
+    /// took `wall` in all.
+    pub(crate) fn add_pass(&mut self, ranges: &[f64], wall: f64) {
+        let n = ranges.len().max(1) as f64;
+        self.passes += 1;
+        self.wall += wall;
+        self.busiest += ranges.iter().copied().fold(0.0, f64::max);
+        self.mean += ranges.iter().sum::<f64>() / n;
+    }
+
+    /// The sums of `self` and `other` (the classes of a scene).
+    pub fn merged(self, other: Self) -> Self {
+        Self {
+            passes: self.passes + other.passes,
+            wall: self.wall + other.wall,
+            busiest: self.busiest + other.busiest,
+            mean: self.mean + other.mean,
+            after: self.after + other.after,
+        }
+    }
 }
 
 impl Balance {
@@ -97,6 +148,24 @@ mod tests {
         assert_eq!(b.cuts(10, 1), vec![0, 10]);
         // A new block count starts over at equal counts.
         assert_eq!(b.cuts(9, 3), vec![0, 3, 6, 9]);
+    }
+
+    #[test]
+    fn pass_timing_sums_the_busiest_and_the_mean_range() {
+        let mut t = PassTiming::default();
+        t.add_pass(&[3.0, 1.0], 3.5);
+        t.add_pass(&[2.0, 2.0, 5.0], 6.0);
+        t.after = 0.25;
+        let expected = PassTiming {
+            passes: 2,
+            wall: 9.5,
+            busiest: 8.0,
+            mean: 2.0 + 3.0,
+            after: 0.25,
+        };
+        assert_eq!(t, expected);
+        let both = t.merged(t);
+        assert_eq!((both.passes, both.wall, both.after), (4, 19.0, 0.5));
     }
 
     #[test]

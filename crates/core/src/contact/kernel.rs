@@ -13,7 +13,7 @@
 //! order depends on the thread count: the result is bit-identical on 1, 2
 //! or 64 threads.
 
-use super::balance::Balance;
+use super::balance::{Balance, PassTiming};
 use super::column::Column;
 use super::friction::coulomb_force_with;
 use super::prefetch::Ahead;
@@ -312,6 +312,9 @@ pub trait ContactClass: Send + Sync {
     /// (`force`/`torque`: that block's slices) in the fixed gather order,
     /// unless [`Self::compute_fused`] already did this step.
     fn gather_block(&self, b: usize, force: &mut [V3], torque: &mut [V3]);
+    /// Where this class's fused passes in more than one range spent their
+    /// time, summed since assembly.
+    fn pass_timing(&self) -> PassTiming;
     /// Raises `f_max[i]` to the largest contact force magnitude of this
     /// step's particle–particle contacts of each particle i (as i or as
     /// partner; after [`Self::compute`] or [`Self::compute_fused`]).
@@ -453,6 +456,10 @@ impl<L: NormalLaw, T: TangentialMode, R: RollingMode> ContactClass for ClassKern
         chunks: usize,
     ) -> OpenReport {
         open_pass::<L, T, R>(self.data(), p, scene, open, chunks)
+    }
+
+    fn pass_timing(&self) -> PassTiming {
+        self.balance.timing
     }
 
     fn gather_block(&self, b: usize, force: &mut [V3], torque: &mut [V3]) {

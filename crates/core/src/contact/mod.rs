@@ -77,6 +77,7 @@ macro_rules! dispatch_law_class {
 pub(crate) use dispatch_law_class;
 
 mod balance;
+pub use balance::PassTiming;
 #[allow(unsafe_code)]
 pub mod column;
 pub mod friction;

@@ -149,14 +149,16 @@ pub(super) fn pass<L: NormalLaw, T: TangentialMode, R: RollingMode>(
     let timed = chunks > 1;
     let (rev_offsets, rev, gather_from) = (&rev_offsets[..], &rev[..], &gather_from[..]);
     let reach = &reach[..];
-    pieces
+    let started = timed.then(Instant::now);
+    let ranges: Vec<f64> = pieces
         .into_par_iter()
-        .for_each(|(lo, blks, out, (force, torque), gathered, cost)| {
+        .map(|(lo, blks, out, (force, torque), gathered, cost)| {
             // The first block of this range that no lower range reads.
             let free = reach[..lo].iter().max().map_or(0, |&r| r as usize + 1);
             let base = blks.first().map_or(0, |k| k.out_start * stride);
             let mut at = 0;
             let mut clock = timed.then(Instant::now);
+            let range_start = clock;
             for l in 0..blks.len() {
                 if let Some(next) = blks.get(l + 1) {
                     fetch_block(next);
@@ -210,7 +212,15 @@ pub(super) fn pass<L: NormalLaw, T: TangentialMode, R: RollingMode>(
                     clock = Some(now);
                 }
             }
-        });
+            match (range_start, clock) {
+                (Some(a), Some(b)) => (b - a).as_secs_f64(),
+                _ => 0.0,
+            }
+        })
+        .collect();
+    if let Some(t0) = started {
+        balance.timing.add_pass(&ranges, t0.elapsed().as_secs_f64());
+    }
 }
 
 /// Contact forces at the current positions fused with the step's closing
@@ -292,6 +302,8 @@ pub(super) fn open_pass<L: NormalLaw, T: TangentialMode, R: RollingMode>(
         );
     }
     let (l, gathered) = (&*c.lists, &*c.gathered);
+    // (Timed where the pass was: more than one range.)
+    let after = (chunks.clamp(1, c.lists.blocks.len().max(1)) > 1).then(Instant::now);
     force
         .par_chunks_mut(BLOCK)
         .zip(torque.par_chunks_mut(BLOCK))
@@ -307,6 +319,9 @@ pub(super) fn open_pass<L: NormalLaw, T: TangentialMode, R: RollingMode>(
             // alone holds block b, which the pass did not open.
             unsafe { opener.open(b, f, t) };
         });
+    if let Some(t0) = after {
+        c.balance.timing.after += t0.elapsed().as_secs_f64();
+    }
     (p.force, p.torque) = (force, torque);
     opener.report()
 }
