@@ -4,6 +4,17 @@
 //! in the same or an adjacent cell (27-cell stencil). The number of cells is
 //! capped at about 4 per particle: a scene with one far-flung particle gets
 //! larger cells rather than a huge grid (slower search, never wrong).
+//!
+//! The cells are numbered with the grid's longest axis varying slowest
+//! ([`CellList::axes`]), and the particles sorted in that order. In a step
+//! a particle's data are first read as the partner of an owner about one
+//! slab of cells earlier (partners follow their owners), so the slab across
+//! the two shorter axes is the front of data the contact kernels keep in
+//! cache; numbered along the longest axis it is the smallest. On the bench
+//! bed (80 × 80 mm, 62 mm deep) the slab is 80 × 62 mm instead of 80 × 80:
+//! 13 % more particle-steps per second on one thread, 8 % on two
+//! (alternated runs). The order changes no physics, only which particle
+//! is where in the arrays (and so the summation order, as any re-sort).
 
 use crate::contact::V3;
 
@@ -16,6 +27,10 @@ pub struct CellList {
     pub size: f64,
     /// Cells per axis.
     pub dims: [usize; 3],
+    /// The axes in the cell numbering, slowest-varying first: by cell
+    /// count, most first (of equal counts the higher axis first, so that a
+    /// cube or a tall column keeps z slowest).
+    pub axes: [usize; 3],
     /// `start[c]..start[c+1]`: internal indices of the particles in cell `c`
     /// (valid once the particles are sorted by cell).
     pub start: Vec<u32>,
@@ -40,6 +55,7 @@ impl CellList {
                 origin: V3::zeros(),
                 size: min_size.max(1.0),
                 dims: [1, 1, 1],
+                axes: [2, 1, 0],
                 start: vec![0, 0],
             };
         }
@@ -59,6 +75,7 @@ impl CellList {
             origin: lo,
             size,
             dims,
+            axes: slowest_first(dims),
             start: Vec::new(),
         }
     }
@@ -82,10 +99,12 @@ impl CellList {
         })
     }
 
-    /// Linear key of cell coordinates (x fastest).
+    /// Linear key of cell coordinates ([`Self::axes`]: the longest axis
+    /// slowest).
     #[inline]
     pub fn key(&self, c: [usize; 3]) -> u32 {
-        ((c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0]) as u32
+        let [s, m, f] = self.axes;
+        ((c[s] * self.dims[m] + c[m]) * self.dims[f] + c[f]) as u32
     }
 
     /// Cell keys of all particles (`NO_CELL` for inactive ones).
@@ -121,6 +140,15 @@ impl CellList {
     }
 }
 
+/// The axes by cell count `dims`, most first; of equal counts the higher
+/// axis first.
+fn slowest_first(dims: [usize; 3]) -> [usize; 3] {
+    let mut axes = [2, 1, 0];
+    // Stable: equal counts keep z before y before x.
+    axes.sort_by_key(|&a| std::cmp::Reverse(dims[a]));
+    axes
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -139,6 +167,32 @@ mod tests {
         let order = cl.sort(&keys);
         assert_eq!(order, vec![1, 0, 3, 2]);
         assert_eq!(*cl.start.last().unwrap(), 3);
+    }
+
+    #[test]
+    fn the_longest_axis_varies_slowest_and_keys_cover_the_grid_once() {
+        assert_eq!(slowest_first([5, 5, 5]), [2, 1, 0]);
+        assert_eq!(slowest_first([9, 4, 7]), [0, 2, 1]);
+        assert_eq!(slowest_first([3, 8, 8]), [2, 1, 0]);
+        assert_eq!(slowest_first([8, 8, 3]), [1, 0, 2]);
+        // A grid 4 × 2 × 3 cells: x slowest, then z, then y fastest.
+        let pos = vec![V3::zeros(), V3::new(3.5, 1.5, 2.5)];
+        let cl = CellList::new(&pos, &[true, true], 1.0);
+        assert_eq!((cl.dims, cl.axes), ([4, 2, 3], [0, 2, 1]));
+        assert_eq!(cl.key([0, 1, 0]), 1);
+        assert_eq!(cl.key([0, 0, 1]), 2);
+        assert_eq!(cl.key([1, 0, 0]), 6);
+        let mut seen = vec![false; cl.len()];
+        for x in 0..4 {
+            for y in 0..2 {
+                for z in 0..3 {
+                    let k = cl.key([x, y, z]) as usize;
+                    assert!(!seen[k], "key {k} twice");
+                    seen[k] = true;
+                }
+            }
+        }
+        assert!(seen.iter().all(|&s| s));
     }
 
     #[test]
