@@ -17,6 +17,13 @@ its speed drifts by ±15 % over hours, so only ratios of one round mean much.
 
 Needs LAMMPS with the GRANULAR package (Debian: ``apt-get install lammps``)
 and ``mpirun``. As root, Open MPI wants ``--allow-run-as-root`` (added).
+
+``--side-by-side`` compares one core against one core at the same time
+instead: each round runs soilpen on one core and LAMMPS on the other
+(``taskset``), then again with the cores swapped, so that both codes meet
+the same host in the same seconds (each also meets the other's use of the
+shared cache and memory). soilpen runs twice LAMMPS's steps, so that the
+two runs take about the same time.
 """
 
 import argparse
@@ -57,21 +64,63 @@ def write_data(bed: Path, data: Path) -> int:
 
 def run_lammps(ranks: int, data: Path, skin: float, steps: int) -> float:
     """LAMMPS particle-steps per second of the loop on `ranks` MPI ranks."""
+    # The report goes to a log per rank count, beside the data file.
+    cmd, log = lammps_cmd(ranks, data, skin, steps)
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    subprocess.run(cmd, check=True, env=env, stdout=subprocess.DEVNULL)
+    return lammps_rate(log)
+
+
+def lammps_cmd(ranks: int, data: Path, skin: float, steps: int) -> tuple[list[str], Path]:
+    """The LAMMPS command line on `ranks` MPI ranks, and its log file."""
     cmd = ["mpirun", "-np", str(ranks)]
     if os.geteuid() == 0:
         cmd.append("--allow-run-as-root")
-    # The report goes to a log per rank count, beside the data file.
     log = data.with_name(f"lammps_{ranks}.log")
     cmd += ["lmp", "-in", str(HERE / "in.bed_50k"), "-log", str(log), "-screen", "none"]
     cmd += ["-var", "data", str(data), "-var", "skin", repr(skin), "-var", "steps", str(steps)]
-    env = dict(os.environ, OMP_NUM_THREADS="1")
-    subprocess.run(cmd, check=True, env=env, stdout=subprocess.DEVNULL)
+    return cmd, log
+
+
+def lammps_rate(log: Path) -> float:
+    """Particle-steps per second of the loop in a LAMMPS log."""
     text = log.read_text()
     m = re.search(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps with (\d+) atoms", text)
     if not m:
         sys.exit(f"no 'Loop time' line in {log}")
-    loop, n_steps, atoms = float(m[1]), int(m[2]), int(m[3])
-    return atoms * n_steps / loop
+    return int(m[3]) * int(m[2]) / float(m[1])
+
+
+def soilpen_rates(out: str, threads: set[int]) -> dict:
+    """soilpen particle-steps per second (wall) per thread count, from bench_bed's output."""
+    rates = {}
+    for m in re.finditer(r"(\d+) thread\(s\): .*?= ([0-9.]+) M particle-steps/s", out):
+        rates[int(m[1])] = float(m[2]) * 1e6
+    if set(rates) != threads:
+        sys.exit(f"unexpected bench_bed output:\n{out}")
+    return rates
+
+
+def side_by_side(bench: Path, data: Path, skin: float, steps: int, ours_on: int) -> tuple[float, float]:
+    """soilpen (one thread, on core `ours_on`) and LAMMPS (one rank, on the
+    other core) at the same time: their particle-steps per second."""
+    cmd, log = lammps_cmd(1, data, skin, steps)
+    # Open MPI binds rank 0 to a core of its own choosing unless told not to.
+    cmd.insert(1, "--bind-to")
+    cmd.insert(2, "none")
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    theirs = subprocess.Popen(
+        ["taskset", "-c", str(1 - ours_on)] + cmd, env=env, stdout=subprocess.DEVNULL
+    )
+    ours = subprocess.run(
+        ["taskset", "-c", str(ours_on), str(bench), str(2 * steps), "--threads", "1"],
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout
+    if theirs.wait() != 0:
+        sys.exit("LAMMPS failed")
+    return soilpen_rates(ours, {1})[1], lammps_rate(log)
 
 
 def run_soilpen(bench: Path, steps: int) -> dict:
@@ -82,12 +131,7 @@ def run_soilpen(bench: Path, steps: int) -> dict:
         capture_output=True,
         text=True,
     ).stdout
-    rates = {}
-    for m in re.finditer(r"(\d+) thread\(s\): .*?= ([0-9.]+) M particle-steps/s", out):
-        rates[int(m[1])] = float(m[2]) * 1e6
-    if set(rates) != {1, 2}:
-        sys.exit(f"unexpected bench_bed output:\n{out}")
-    return rates
+    return soilpen_rates(out, {1, 2})
 
 
 def main() -> None:
@@ -96,6 +140,11 @@ def main() -> None:
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--steps", type=int, default=1000)
     ap.add_argument("--skin", type=float, default=5e-5, help="LAMMPS neighbour skin [m]")
+    ap.add_argument(
+        "--side-by-side",
+        action="store_true",
+        help="one core each, at the same time (then the cores swapped)",
+    )
     a = ap.parse_args()
     target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
     bench = a.bench or target / "release" / "examples" / "bench_bed"
@@ -110,6 +159,25 @@ def main() -> None:
     data = BED.with_suffix(".lammps.data")
     n = write_data(BED, data)
     print(f"bed {BED.name}: {n} spheres; {a.steps} steps; LAMMPS skin {a.skin} m")
+    if a.side_by_side:
+        if shutil.which("taskset") is None or os.cpu_count() < 2:
+            sys.exit("--side-by-side needs taskset and two cores")
+        print("round | soilpen on core | soilpen 1 | LAMMPS 1 | ratio | load")
+        ratios = []
+        for k in range(1, a.rounds + 1):
+            for core in (0, 1):
+                ours, theirs = side_by_side(bench, data, a.skin, a.steps, core)
+                ratios.append(ours / theirs)
+                print(
+                    f"{k} | {core} | {ours / 1e6:.2f} M | {theirs / 1e6:.2f} M | "
+                    f"{ours / theirs:.2f} | {os.getloadavg()[0]:.1f}",
+                    flush=True,
+                )
+        print(
+            f"1 core against 1 core, side by side: median ratio {statistics.median(ratios):.2f} "
+            f"(range {min(ratios):.2f}-{max(ratios):.2f}, {len(ratios)} runs)"
+        )
+        return
     print("round | soilpen 1 | LAMMPS 1 | ratio 1 | soilpen 2 | LAMMPS 2 | ratio 2 | load")
     # Per core count, each round's rates: soilpen's and LAMMPS's.
     rounds: dict[int, list[tuple[float, float]]] = {1: [], 2: []}
