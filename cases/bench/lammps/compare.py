@@ -23,7 +23,9 @@ instead: each round runs soilpen on one core and LAMMPS on the other
 (``taskset``), then again with the cores swapped, so that both codes meet
 the same host in the same seconds (each also meets the other's use of the
 shared cache and memory). soilpen runs twice LAMMPS's steps, so that the
-two runs take about the same time.
+two runs take about the same time; each code's figure is its own loop's,
+and where one finishes first the other runs its tail alone (at ratios far
+from 2, a few seconds).
 """
 
 import argparse
@@ -101,23 +103,31 @@ def soilpen_rates(out: str, threads: set[int]) -> dict:
     return rates
 
 
-def side_by_side(bench: Path, data: Path, skin: float, steps: int, ours_on: int) -> tuple[float, float]:
-    """soilpen (one thread, on core `ours_on`) and LAMMPS (one rank, on the
-    other core) at the same time: their particle-steps per second."""
+def side_by_side(
+    bench: Path, data: Path, skin: float, steps: int, cores: tuple[int, int]
+) -> tuple[float, float]:
+    """soilpen (one thread, on CPU `cores[0]`) and LAMMPS (one rank, on CPU
+    `cores[1]`) at the same time: their particle-steps per second."""
     cmd, log = lammps_cmd(1, data, skin, steps)
     # Open MPI binds rank 0 to a core of its own choosing unless told not to.
     cmd.insert(1, "--bind-to")
     cmd.insert(2, "none")
     env = dict(os.environ, OMP_NUM_THREADS="1")
     theirs = subprocess.Popen(
-        ["taskset", "-c", str(1 - ours_on)] + cmd, env=env, stdout=subprocess.DEVNULL
+        ["taskset", "-c", str(cores[1])] + cmd, env=env, stdout=subprocess.DEVNULL
     )
-    ours = subprocess.run(
-        ["taskset", "-c", str(ours_on), str(bench), str(2 * steps), "--threads", "1"],
-        check=True,
-        capture_output=True,
-        text=True,
-    ).stdout
+    try:
+        ours = subprocess.run(
+            ["taskset", "-c", str(cores[0]), str(bench), str(2 * steps), "--threads", "1"],
+            check=True,
+            capture_output=True,
+            text=True,
+        ).stdout
+    except BaseException:
+        # No LAMMPS left running on the other core.
+        theirs.kill()
+        theirs.wait()
+        raise
     if theirs.wait() != 0:
         sys.exit("LAMMPS failed")
     return soilpen_rates(ours, {1})[1], lammps_rate(log)
@@ -160,13 +170,14 @@ def main() -> None:
     n = write_data(BED, data)
     print(f"bed {BED.name}: {n} spheres; {a.steps} steps; LAMMPS skin {a.skin} m")
     if a.side_by_side:
-        if shutil.which("taskset") is None or os.cpu_count() < 2:
-            sys.exit("--side-by-side needs taskset and two cores")
+        cpus = sorted(os.sched_getaffinity(0))[:2]
+        if shutil.which("taskset") is None or len(cpus) < 2:
+            sys.exit("--side-by-side needs taskset and two CPUs")
         print("round | soilpen on core | soilpen 1 | LAMMPS 1 | ratio | load")
         ratios = []
         for k in range(1, a.rounds + 1):
-            for core in (0, 1):
-                ours, theirs = side_by_side(bench, data, a.skin, a.steps, core)
+            for core, other in (cpus, cpus[::-1]):
+                ours, theirs = side_by_side(bench, data, a.skin, a.steps, (core, other))
                 ratios.append(ours / theirs)
                 print(
                     f"{k} | {core} | {ours / 1e6:.2f} M | {theirs / 1e6:.2f} M | "

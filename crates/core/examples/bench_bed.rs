@@ -235,7 +235,8 @@ fn cpu_seconds() -> Option<f64> {
 
 /// Where the timed steps' contact passes on more than one thread spent
 /// their time (the difference of the sums `a` before and `b` after), per
-/// pass, against the step's `step` seconds: the losses of the scaling.
+/// pass (the openings after it per pass that opens the particles),
+/// against the step's `step` seconds: the losses of the scaling.
 fn print_pass_timing(a: PassTiming, b: PassTiming, step: f64) {
     let passes = b.passes - a.passes;
     if passes == 0 {
@@ -248,7 +249,7 @@ fn print_pass_timing(a: PassTiming, b: PassTiming, step: f64) {
          start and join {:.3} ms, openings after it {:.3} ms; {passes} passes, step {:.3} ms",
         100.0 * (busiest / mean - 1.0),
         per(b.wall, a.wall) - busiest,
-        per(b.after, a.after),
+        (b.after - a.after) / (b.openings - a.openings).max(1) as f64 * 1e3,
         step * 1e3
     );
 }

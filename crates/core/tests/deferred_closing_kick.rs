@@ -110,6 +110,7 @@ fn passes_in_several_ranges_are_timed_and_one_range_is_not() {
     assert!(t.busiest >= t.mean * (1.0 - 1e-12), "{t:?}");
     assert!(t.wall >= t.busiest, "{t:?}");
     // The fused steps open the upper ranges' first blocks after the pass.
+    assert_eq!(t.openings, three.fused_steps(), "{t:?}");
     assert!(t.after > 0.0, "{t:?}");
     let mut one = sim(&lattice_scene(&law, 2000, 1));
     one.step(40).unwrap();

@@ -30,8 +30,9 @@ pub const CHECKPOINT_FILE: &str = "state.bin";
 /// 4: then with its trajectory record, for the penetration measures; 5: its
 /// energy books gain the bulk viscosity's work, six values; 6: the particle
 /// energy books carry the crushing dissipation, the engine section the
-/// crush events).
-pub const VERSION: u32 = 6;
+/// crush events; 7: the particles are saved in the cell order with the
+/// grid's longest axis slowest, [`crate::neighbors::cell_list`]).
+pub const VERSION: u32 = 7;
 const MAGIC: &[u8; 16] = b"soilpen-ckpt\0\0\0\0";
 const HEADER: usize = 16 + 4 + 32 + 8 + 8 + 4;
 

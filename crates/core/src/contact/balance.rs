@@ -1,11 +1,12 @@
 //! Where the fused pass cuts the blocks into one contiguous range per
 //! thread: at equal measured cost, not at equal block counts.
 //!
-//! Blocks cost unequal time: the floor's particles have wall contacts (the
+//! Blocks cost unequal time: particles at a wall have wall contacts (the
 //! scalar wall kernel), a range's last blocks write records for partners
-//! in the next range, and the coordination varies with depth. Cut at equal
-//! block counts, the bench bed's lower range took 18 % longer than the
-//! upper one on two threads, and the upper thread waited. Each block's
+//! in the next range, and the coordination varies through the bed. Cut at
+//! equal block counts (with z the slowest axis of the cell order, then),
+//! the bench bed's lower range took 18 % longer than the upper one on two
+//! threads, and the upper thread waited. Each block's
 //! time is measured in the pass and smoothed over steps; the next pass
 //! cuts at equal shares of the summed estimate. Where the cuts fall
 //! changes no result (every particle's sums have the same terms in the
@@ -35,27 +36,32 @@ pub(crate) struct Balance {
 
 /// Where the fused passes that ran in more than one range (on more than
 /// one thread) spent their time, summed over those passes \[s\]: how far
-/// the threads' ranges came out unequal and how long the pass waited on
-/// the threads beyond its busiest range. All zero on one thread.
+/// the ranges came out unequal and how long the pass took beyond its
+/// busiest range. All zero on one thread, and in scenes of several law
+/// classes (their contacts are not computed by ranges).
 ///
 /// `wall ≥ busiest ≥ mean` pass by pass: each range's time is measured
 /// inside the pass's. `busiest / mean − 1` is the load imbalance (the
-/// share of the work that the other threads waited for), `wall − busiest`
-/// the pass's start and end on the pool (waking and joining the threads);
-/// `after` is the opening of the blocks the pass could not open (a range's
-/// first blocks, which the range below still read: one thread's work
-/// while the others wait, see [`super::sweep`]).
+/// share of a range's time that the other ranges' threads waited for),
+/// `wall − busiest` the pass's start and join on the pool (waking and
+/// joining the threads); `after` is the work after the passes that open
+/// the particles (`openings` of them): the gathers and openings of the
+/// blocks the pass could not open (a range's first blocks, which the range
+/// below still read: a few blocks while the other threads wait, see
+/// [`super::sweep`]).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct PassTiming {
     /// Passes timed.
     pub passes: u64,
-    /// Their wall time, from the cut into ranges to the last range's end.
+    /// Their wall time, from the split into ranges to the join.
     pub wall: f64,
     /// Per pass, its busiest range's time.
     pub busiest: f64,
     /// Per pass, the mean of its ranges' times.
     pub mean: f64,
-    /// The openings after the passes.
+    /// The passes that opened the particles (the fused steps).
+    pub openings: u64,
+    /// Their work after the pass.
     pub after: f64,
 }
 
@@ -77,6 +83,7 @@ impl PassTiming {
             wall: self.wall + other.wall,
             busiest: self.busiest + other.busiest,
             mean: self.mean + other.mean,
+            openings: self.openings + other.openings,
             after: self.after + other.after,
         }
     }
@@ -155,17 +162,19 @@ mod tests {
         let mut t = PassTiming::default();
         t.add_pass(&[3.0, 1.0], 3.5);
         t.add_pass(&[2.0, 2.0, 5.0], 6.0);
-        t.after = 0.25;
+        (t.openings, t.after) = (1, 0.25);
         let expected = PassTiming {
             passes: 2,
             wall: 9.5,
             busiest: 8.0,
             mean: 2.0 + 3.0,
+            openings: 1,
             after: 0.25,
         };
         assert_eq!(t, expected);
         let both = t.merged(t);
-        assert_eq!((both.passes, both.wall, both.after), (4, 19.0, 0.5));
+        let sums = (both.passes, both.wall, both.openings, both.after);
+        assert_eq!(sums, (4, 19.0, 2, 0.5));
     }
 
     #[test]

@@ -1,8 +1,8 @@
 //! Partner data fetched into the cache ahead of the kernels.
 //!
 //! In a step, a particle's data are first touched as the partner of an
-//! owner about a layer of cells below it (partners follow their owners in
-//! the sorted order): a front that moves through the arrays as the owners
+//! owner about a slab of cells earlier in the cell order (partners follow
+//! their owners in the sorted order; [`crate::neighbors::cell_list`]): a front that moves through the arrays as the owners
 //! do, about ten streams at once (position, radius, mass, velocities,
 //! spins, and the sums that the shares go to). The hardware prefetchers do
 //! not keep that many streams ahead on every processor (on a Zen 5 host

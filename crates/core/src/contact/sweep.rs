@@ -321,6 +321,7 @@ pub(super) fn open_pass<L: NormalLaw, T: TangentialMode, R: RollingMode>(
         });
     if let Some(t0) = after {
         c.balance.timing.after += t0.elapsed().as_secs_f64();
+        c.balance.timing.openings += 1;
     }
     (p.force, p.torque) = (force, torque);
     opener.report()

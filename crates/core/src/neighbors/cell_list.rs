@@ -12,9 +12,11 @@
 //! the two shorter axes is the front of data the contact kernels keep in
 //! cache; numbered along the longest axis it is the smallest. On the bench
 //! bed (80 × 80 mm, 62 mm deep) the slab is 80 × 62 mm instead of 80 × 80:
-//! 13 % more particle-steps per second on one thread, 8 % on two
-//! (alternated runs). The order changes no physics, only which particle
-//! is where in the arrays (and so the summation order, as any re-sort).
+//! 14 % more particle-steps per second on one thread (the two orders run at
+//! the same time on two cores), 34 % on the polydisperse bed; on two
+//! threads no clear change. The order changes no physics, only which
+//! particle is where in the arrays (and so the summation order, as any
+//! re-sort).
 
 use crate::contact::V3;
 
