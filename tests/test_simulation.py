@@ -1,5 +1,9 @@
 """soilpen.Simulation from Python, checked against Hertz theory and conservation laws."""
+import json
 import math
+import os
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -229,3 +233,82 @@ def test_overlapping_start_aborts_with_stability_error():
         sim.step(10)
     assert info.value.quantity
     assert info.value.step >= 0
+
+
+def test_scene_error_column_is_that_of_the_bad_value(tmp_path):
+    # `dt = "fast"`: the value starts at column 6 of line 2 (1-based).
+    scene = tmp_path / "bad.toml"
+    scene.write_text('[simulation]\ndt = "fast"\nduration = 1.0\n')
+    with pytest.raises(soilpen.SceneError) as info:
+        soilpen.Simulation.from_toml(str(scene))
+    assert (info.value.line, info.value.column) == (2, 6), str(info.value)
+
+
+def test_contact_count_counts_touching_pairs_not_listed_ones():
+    # Gap 0.1 mm, inside the neighbour skin (0.2 r = 2 mm): listed, not touching.
+    sim = soilpen.Simulation.from_dict(two_spheres(gap=1e-4, speed=1.0))
+    assert sim.contact_count == 0
+    counts = []
+    for _ in range(4000):
+        sim.step(1)
+        counts.append(sim.contact_count)
+        gap = sim.positions[1, 0] - sim.positions[0, 0] - 2 * 0.01
+        assert sim.contact_count == (1 if gap < 0.0 else 0), (sim.step_count, gap)
+        if counts[-1] == 0 and 1 in counts:
+            break
+    assert 1 in counts and counts[-1] == 0  # the contact began and ended
+
+
+def bed_csv(path):
+    path.write_text("x,y,z,radius\n0.0,0.0,0.0,0.01\n0.05,0.0,0.0,0.01\n")
+
+
+def scene_with_particle_file(csv_path):
+    scene = two_spheres()
+    del scene["particles"]
+    scene["particle_files"] = [{"path": csv_path, "material": "glass"}]
+    return scene
+
+
+def test_particle_file_is_found_beside_the_scene_file(tmp_path, monkeypatch):
+    (tmp_path / "case").mkdir()
+    bed_csv(tmp_path / "case" / "bed.csv")
+    scene = tmp_path / "case" / "scene.toml"
+    scene.write_text("\n".join([
+        "[simulation]", "duration = 1.0e-4", "gravity = [0.0, 0.0, 0.0]", "",
+        "[[materials]]", 'name = "glass"', "youngs_modulus = 4.8e10", "poisson_ratio = 0.2",
+        "density = 2800.0", "",
+        "[[interactions]]", 'materials = ["glass", "glass"]', 'model = "hertz-mindlin"',
+        "restitution = 1.0", "",
+        "[[particle_files]]", 'path = "bed.csv"', 'material = "glass"', "",
+    ]))
+    monkeypatch.chdir(tmp_path)  # not the scene's directory
+    sim = soilpen.Simulation.from_toml(str(scene))
+    assert np.array_equal(sim.positions, [[0.0, 0.0, 0.0], [0.05, 0.0, 0.0]])
+    assert np.array_equal(sim.radii, [0.01, 0.01])
+
+
+def test_particle_file_of_a_dict_scene_is_relative_to_the_working_directory(tmp_path, monkeypatch):
+    (tmp_path / "case").mkdir()
+    bed_csv(tmp_path / "case" / "bed.csv")
+    monkeypatch.chdir(tmp_path / "case")
+    sim = soilpen.Simulation.from_dict(scene_with_particle_file("bed.csv"))
+    assert len(sim) == 2 and sim.positions[1, 0] == 0.05
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(soilpen.SceneError, match="bed.csv"):
+        soilpen.Simulation.from_dict(scene_with_particle_file("bed.csv"))
+
+
+@pytest.mark.parametrize("env_threads", ["1", "2", "3"])
+def test_threads_zero_takes_rayon_num_threads(env_threads):
+    # In a child process, as the variable is read when the pool is made.
+    code = (
+        "import json, sys, soilpen; "
+        "print(soilpen.Simulation.from_dict(json.loads(sys.argv[1])).threads)"
+    )
+    env = dict(os.environ, RAYON_NUM_THREADS=env_threads)
+    out = subprocess.run(
+        [sys.executable, "-c", code, json.dumps(two_spheres(threads=0))],
+        env=env, capture_output=True, text=True, check=True,
+    )
+    assert out.stdout.strip() == env_threads

@@ -52,14 +52,20 @@ pub fn engine_error(py: Python<'_>, e: &EngineError) -> PyErr {
             let _ = value.setattr("time", s.time);
             err
         }
-        other => {
-            let err = SceneError::new_err(other.to_string());
-            let value = err.value(py);
-            let _ = value.setattr("file", py.None());
-            let _ = value.setattr("line", py.None());
-            let _ = value.setattr("column", py.None());
-            let _ = value.setattr("key", "simulation.dt");
-            err
-        }
+        EngineError::TimeStepTooLarge { .. } => unplaced_scene_error(py, e, Some("simulation.dt")),
+        EngineError::Assembly(_) => unplaced_scene_error(py, e, None),
     }
+}
+
+/// A `SceneError` with no place in a file: a refused time step (`key`
+/// `simulation.dt`) or a scene the engine cannot assemble (no key: the
+/// message names what).
+fn unplaced_scene_error(py: Python<'_>, e: &EngineError, key: Option<&str>) -> PyErr {
+    let err = SceneError::new_err(e.to_string());
+    let value = err.value(py);
+    let _ = value.setattr("file", py.None());
+    let _ = value.setattr("line", py.None());
+    let _ = value.setattr("column", py.None());
+    let _ = value.setattr("key", key);
+    err
 }
