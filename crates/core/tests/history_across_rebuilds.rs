@@ -79,17 +79,17 @@ fn springs_survive_rebuilds_during_a_contact() {
         );
         // The collision did load the springs: the grains spin.
         assert!(w0[0][2].abs() > 0.5, "{model}: spin {:?}", w0[0]);
-        let scale = 1.0; // m/s, and R·ω in m/s
+        // Speeds are ~0.5 m/s and R·ω ~0.02 m/s: 1e-9 m/s is rounding.
         for i in 0..2 {
             for k in 0..3 {
                 assert!(
-                    (v0[i][k] - v1[i][k]).abs() < 1e-9 * scale,
+                    (v0[i][k] - v1[i][k]).abs() < 1e-9,
                     "{model}: v[{i}][{k}] {} / {}",
                     v0[i][k],
                     v1[i][k]
                 );
                 assert!(
-                    (w0[i][k] - w1[i][k]).abs() * R < 1e-9 * scale,
+                    (w0[i][k] - w1[i][k]).abs() * R < 1e-9,
                     "{model}: w[{i}][{k}] {} / {}",
                     w0[i][k],
                     w1[i][k]
