@@ -13,6 +13,25 @@ import soilpen
 GLASS = {"name": "glass", "youngs_modulus": 4.8e10, "poisson_ratio": 0.2, "density": 2800.0}
 
 
+# The simulation, material and law of `two_spheres` as TOML (no particles).
+GLASS_SCENE_TOML = """
+[simulation]
+duration = 2.0e-4
+gravity = [0.0, 0.0, 0.0]
+
+[[materials]]
+name = "glass"
+youngs_modulus = 4.8e10
+poisson_ratio = 0.2
+density = 2800.0
+
+[[interactions]]
+materials = ["glass", "glass"]
+model = "hertz-mindlin"
+restitution = 1.0
+"""
+
+
 def two_spheres(dt="auto", threads=0, restitution=1.0, gap=1e-4, speed=10.0, friction=0.0):
     """Chung & Ooi test 1: two equal glass spheres, head-on at ±speed."""
     r = 0.01
@@ -100,22 +119,8 @@ def test_state_arrays_have_numpy_shapes():
 def test_from_toml_matches_from_dict(tmp_path):
     scene = tmp_path / "scene.toml"
     scene.write_text(
-        """
-[simulation]
-duration = 2.0e-4
-gravity = [0.0, 0.0, 0.0]
-
-[[materials]]
-name = "glass"
-youngs_modulus = 4.8e10
-poisson_ratio = 0.2
-density = 2800.0
-
-[[interactions]]
-materials = ["glass", "glass"]
-model = "hertz-mindlin"
-restitution = 1.0
-
+        GLASS_SCENE_TOML
+        + """
 [[particles]]
 position = [-0.0101, 0.0, 0.0]
 velocity = [10.0, 0.0, 0.0]
@@ -274,14 +279,7 @@ def test_particle_file_is_found_beside_the_scene_file(tmp_path, monkeypatch):
     (tmp_path / "case").mkdir()
     bed_csv(tmp_path / "case" / "bed.csv")
     scene = tmp_path / "case" / "scene.toml"
-    scene.write_text("\n".join([
-        "[simulation]", "duration = 1.0e-4", "gravity = [0.0, 0.0, 0.0]", "",
-        "[[materials]]", 'name = "glass"', "youngs_modulus = 4.8e10", "poisson_ratio = 0.2",
-        "density = 2800.0", "",
-        "[[interactions]]", 'materials = ["glass", "glass"]', 'model = "hertz-mindlin"',
-        "restitution = 1.0", "",
-        "[[particle_files]]", 'path = "bed.csv"', 'material = "glass"', "",
-    ]))
+    scene.write_text(GLASS_SCENE_TOML + '\n[[particle_files]]\npath = "bed.csv"\nmaterial = "glass"\n')
     monkeypatch.chdir(tmp_path)  # not the scene's directory
     sim = soilpen.Simulation.from_toml(str(scene))
     assert np.array_equal(sim.positions, [[0.0, 0.0, 0.0], [0.05, 0.0, 0.0]])

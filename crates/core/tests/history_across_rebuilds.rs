@@ -18,19 +18,16 @@ const R: f64 = 0.002;
 /// The two grains' velocities and spins after the collision, and the
 /// rebuilds during it, with or without the runner.
 fn collide(model: &str, runner: bool) -> (Vec<[f64; 3]>, Vec<[f64; 3]>, u64) {
-    let law = match model {
-        "hertz-mindlin" => with_rolling(
-            &hertz_mindlin("soft", "soft", 0.8, 0.3),
-            0.1,
-            Some("spring-dashpot"),
-        ),
+    let sliding = match model {
+        "hertz-mindlin" => hertz_mindlin("soft", "soft", 0.8, 0.3),
         _ => {
             linear("soft", "soft", 0.8, 2.0e4, 1.5e4)
                 .trim_end()
                 .to_string()
-                + "\nfriction = 0.3\nrolling_friction = 0.1\nrolling_model = \"spring-dashpot\"\n\n"
+                + "\nfriction = 0.3\n\n"
         }
     };
+    let law = with_rolling(&sliding, 0.1, Some("spring-dashpot"));
     let mut text = simulation(1.0, Some(1e-6), Some([0.0; 3]), 1)
         + &material("soft", 1.0e8, 0.3, 2650.0)
         + &law

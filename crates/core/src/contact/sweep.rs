@@ -94,7 +94,8 @@ impl ClassData<'_> {
 /// from a range's block `free` on take their partner shares straight, the
 /// blocks before it are gathered in the pass where their range holds all
 /// their shares (else after it); with `open`, each block is kicked and
-/// drifted where nothing left to compute reads it.
+/// drifted where nothing left to compute reads it. Returns whether it ran
+/// in more than one range (and so was timed: [`Balance::timing`]).
 pub(super) fn pass<L: NormalLaw, T: TangentialMode, R: RollingMode>(
     c: ClassData,
     st: &KernelState,
@@ -102,7 +103,7 @@ pub(super) fn pass<L: NormalLaw, T: TangentialMode, R: RollingMode>(
     write_torque: bool,
     chunks: usize,
     open: Option<&Opener>,
-) {
+) -> bool {
     let ClassData {
         lists,
         params,
@@ -221,6 +222,7 @@ pub(super) fn pass<L: NormalLaw, T: TangentialMode, R: RollingMode>(
     if let Some(t0) = started {
         balance.timing.add_pass(&ranges, t0.elapsed().as_secs_f64());
     }
+    timed
 }
 
 /// Contact forces at the current positions fused with the step's closing
@@ -283,7 +285,7 @@ pub(super) fn open_pass<L: NormalLaw, T: TangentialMode, R: RollingMode>(
         _arrays: PhantomData,
     };
     let write_torque = c.lists.layout.torque;
-    {
+    let timed = {
         // SAFETY: the five arrays are borrowed mutably by `p` for this
         // function and are `n` long; while `st` lives they are written only
         // through `opener`, for blocks that the kernel no longer reads
@@ -299,11 +301,10 @@ pub(super) fn open_pass<L: NormalLaw, T: TangentialMode, R: RollingMode>(
             write_torque,
             chunks,
             Some(&opener),
-        );
-    }
+        )
+    };
     let (l, gathered) = (&*c.lists, &*c.gathered);
-    // (Timed where the pass was: more than one range.)
-    let after = (chunks.clamp(1, c.lists.blocks.len().max(1)) > 1).then(Instant::now);
+    let after = timed.then(Instant::now);
     force
         .par_chunks_mut(BLOCK)
         .zip(torque.par_chunks_mut(BLOCK))
