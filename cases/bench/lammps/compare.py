@@ -68,8 +68,7 @@ def run_lammps(ranks: int, data: Path, skin: float, steps: int) -> float:
     """LAMMPS particle-steps per second of the loop on `ranks` MPI ranks."""
     # The report goes to a log per rank count, beside the data file.
     cmd, log = lammps_cmd(ranks, data, skin, steps)
-    env = dict(os.environ, OMP_NUM_THREADS="1")
-    subprocess.run(cmd, check=True, env=env, stdout=subprocess.DEVNULL)
+    subprocess.run(cmd, check=True, env=lammps_env(), stdout=subprocess.DEVNULL)
     return lammps_rate(log)
 
 
@@ -82,6 +81,11 @@ def lammps_cmd(ranks: int, data: Path, skin: float, steps: int) -> tuple[list[st
     cmd += ["lmp", "-in", str(HERE / "in.bed_50k"), "-log", str(log), "-screen", "none"]
     cmd += ["-var", "data", str(data), "-var", "skin", repr(skin), "-var", "steps", str(steps)]
     return cmd, log
+
+
+def lammps_env() -> dict:
+    """The environment LAMMPS runs in: one OpenMP thread per rank."""
+    return dict(os.environ, OMP_NUM_THREADS="1")
 
 
 def lammps_rate(log: Path) -> float:
@@ -112,9 +116,8 @@ def side_by_side(
     # Open MPI binds rank 0 to a core of its own choosing unless told not to.
     cmd.insert(1, "--bind-to")
     cmd.insert(2, "none")
-    env = dict(os.environ, OMP_NUM_THREADS="1")
     theirs = subprocess.Popen(
-        ["taskset", "-c", str(cores[1])] + cmd, env=env, stdout=subprocess.DEVNULL
+        ["taskset", "-c", str(cores[1])] + cmd, env=lammps_env(), stdout=subprocess.DEVNULL
     )
     try:
         ours = subprocess.run(
@@ -131,6 +134,29 @@ def side_by_side(
     if theirs.wait() != 0:
         sys.exit("LAMMPS failed")
     return soilpen_rates(ours, {1})[1], lammps_rate(log)
+
+
+def side_by_side_rounds(bench: Path, data: Path, skin: float, steps: int, rounds: int) -> None:
+    """`rounds` rounds of [`side_by_side`], each on the two CPUs both ways:
+    a line per run, then the median ratio."""
+    cpus = sorted(os.sched_getaffinity(0))[:2]
+    if shutil.which("taskset") is None or len(cpus) < 2:
+        sys.exit("--side-by-side needs taskset and two CPUs")
+    print("round | soilpen on core | soilpen 1 | LAMMPS 1 | ratio | load")
+    ratios = []
+    for k in range(1, rounds + 1):
+        for core, other in (cpus, cpus[::-1]):
+            ours, theirs = side_by_side(bench, data, skin, steps, (core, other))
+            ratios.append(ours / theirs)
+            print(
+                f"{k} | {core} | {ours / 1e6:.2f} M | {theirs / 1e6:.2f} M | "
+                f"{ours / theirs:.2f} | {os.getloadavg()[0]:.1f}",
+                flush=True,
+            )
+    print(
+        f"1 core against 1 core, side by side: median ratio {statistics.median(ratios):.2f} "
+        f"(range {min(ratios):.2f}-{max(ratios):.2f}, {len(ratios)} runs)"
+    )
 
 
 def run_soilpen(bench: Path, steps: int) -> dict:
@@ -170,24 +196,7 @@ def main() -> None:
     n = write_data(BED, data)
     print(f"bed {BED.name}: {n} spheres; {a.steps} steps; LAMMPS skin {a.skin} m")
     if a.side_by_side:
-        cpus = sorted(os.sched_getaffinity(0))[:2]
-        if shutil.which("taskset") is None or len(cpus) < 2:
-            sys.exit("--side-by-side needs taskset and two CPUs")
-        print("round | soilpen on core | soilpen 1 | LAMMPS 1 | ratio | load")
-        ratios = []
-        for k in range(1, a.rounds + 1):
-            for core, other in (cpus, cpus[::-1]):
-                ours, theirs = side_by_side(bench, data, a.skin, a.steps, (core, other))
-                ratios.append(ours / theirs)
-                print(
-                    f"{k} | {core} | {ours / 1e6:.2f} M | {theirs / 1e6:.2f} M | "
-                    f"{ours / theirs:.2f} | {os.getloadavg()[0]:.1f}",
-                    flush=True,
-                )
-        print(
-            f"1 core against 1 core, side by side: median ratio {statistics.median(ratios):.2f} "
-            f"(range {min(ratios):.2f}-{max(ratios):.2f}, {len(ratios)} runs)"
-        )
+        side_by_side_rounds(bench, data, a.skin, a.steps, a.rounds)
         return
     print("round | soilpen 1 | LAMMPS 1 | ratio 1 | soilpen 2 | LAMMPS 2 | ratio 2 | load")
     # Per core count, each round's rates: soilpen's and LAMMPS's.
